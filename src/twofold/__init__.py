@@ -1,0 +1,29 @@
+"""twofold: 2.5D cartoon models, hand-drawn vector art that turns to any view."""
+
+import os
+
+from twofold.errors import FileFormatError, ModelError, RenderError, TwofoldError
+from twofold.frame import Drawable, Frame
+from twofold.model import Canvas, DeriveSwitches, Group, KeyDrawing, Metadata, Model, Stroke, Style
+
+__version__ = "0.1.0"
+
+
+def load(path: str | os.PathLike[str]) -> Model:
+    """Read a twofold model file: a `Model`, or `ModelError`/`FileFormatError` naming the place."""
+    from twofold.io.jsonfile import load as _load
+
+    return _load(path)
+
+
+def save(model: Model, path: str | os.PathLike[str]) -> None:
+    """Write ``model`` to ``path`` as a twofold JSON document (atomically)."""
+    from twofold.io.jsonfile import save as _save
+
+    _save(model, path)
+
+
+__all__ = [
+    "Canvas", "DeriveSwitches", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
+    "Model", "ModelError", "RenderError", "Stroke", "Style", "TwofoldError", "load", "save",
+]

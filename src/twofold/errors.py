@@ -1,0 +1,33 @@
+"""The error classes of twofold: one base, a few kinds, each message naming the place."""
+
+from __future__ import annotations
+
+
+class TwofoldError(Exception):
+    """Base class of every error twofold raises on purpose."""
+
+
+class ModelError(TwofoldError):
+    """A model that breaks a rule of the format or of 2.5D evaluation.
+
+    ``problems`` lists ``(json_pointer, message)`` pairs; ``source`` names the file, if any.
+    """
+
+    def __init__(self, problems: list[tuple[str, str]], source: str | None = None) -> None:
+        self.problems = list(problems)
+        self.source = source
+        where = f"{source}: " if source else ""
+        lines = [f"{where}{ptr or '/'}: {msg}" for ptr, msg in self.problems]
+        super().__init__("\n".join(lines) if lines else f"{where}invalid model")
+
+
+class FileFormatError(TwofoldError):
+    """A file that cannot be read at all (not JSON, wrong format or version)."""
+
+
+class RenderError(TwofoldError):
+    """An output that cannot be written (unknown extension, missing folder, bad size)."""
+
+
+class ViewError(TwofoldError):
+    """A view or time that cannot be posed (pitch outside −90..90, a number that is not finite)."""

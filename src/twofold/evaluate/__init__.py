@@ -1,0 +1,1 @@
+"""Evaluation: derived key views, correspondence, view weights, anchors, ordering, posing."""

@@ -1,0 +1,290 @@
+"""The evaluator: a model compiled once into flat arrays, then posed in any view and time.
+
+Per stroke, all keys (drawn and derived, in one correspondence) are grouped by view. For each global
+time layer (every distinct key time of the model) a view's shape is the linear interpolation in time of
+that view's keys, clamped at its first and last time. Each such shape is split into its centre (the
+mean of its points, taken relative to the anchor's projection in its own view), its rotation relative
+to the stroke's reference key (``polar`` blending; zero for ``linear``) and its de-rotated, centred
+shape. Posing at (yaw, pitch, time):
+
+1. time: the two layers around ``time`` are mixed linearly (angles the short way round);
+2. views: the interpolation weights of `twofold.evaluate.weights` blend centre offsets, rotations
+   (unwrapped around the heaviest corner) and de-rotated shapes;
+3. position: the shape is placed at the projection of the stroke's anchor (its group's, if grouped);
+   anchor mode ``none`` keeps the blended 2D position;
+4. order: `twofold.evaluate.ordering.paint_order` on the anchors' depths;
+5. roll turns the image about the canvas centre (positive is clockwise on screen), and the origin moves
+   to the canvas centre.
+
+Nothing here mutates the model; the compiled arrays are cached per model object by `evaluator_for`.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections import defaultdict
+
+import numpy as np
+from numpy.typing import NDArray
+
+from twofold.errors import ViewError
+from twofold.evaluate.anchors import normal_equations, solve_anchors
+from twofold.evaluate.curves import to_bezier
+from twofold.evaluate.derived import EffectiveKey, effective_keys
+from twofold.evaluate.ordering import paint_order
+from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
+from twofold.evaluate.weights import ViewWeights
+from twofold.frame import Drawable, Frame
+from twofold.model.core import Model, Stroke
+
+
+def _wrap_rad(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+#: a stroke whose anchor misses a key view's centre by more than this (pixels) gets a warning
+ANCHOR_DISAGREEMENT_PX = 20.0
+
+
+def _as_complex(xy: NDArray[np.float64]) -> NDArray[np.complex128]:
+    return xy[..., 0] + 1j * xy[..., 1]
+
+
+def _time_lerp(times: NDArray[np.float64], t: float) -> tuple[int, int, float]:
+    """Indices of the two entries of sorted ``times`` around ``t`` and the mix between them (clamped)."""
+    if len(times) == 1 or t <= times[0]:
+        return 0, 0, 0.0
+    if t >= times[-1]:
+        n = len(times) - 1
+        return n, n, 0.0
+    hi = int(np.searchsorted(times, t, side="right"))
+    lo = hi - 1
+    return lo, hi, float((t - times[lo]) / (times[hi] - times[lo]))
+
+
+class StrokeKeys:
+    """The keys of one stroke grouped by view, with their shapes per global time layer."""
+
+    def __init__(self, stroke: Stroke, layers: NDArray[np.float64]) -> None:
+        keys = effective_keys(stroke)
+        self.stroke = stroke
+        self.keys = keys
+        by_view: dict[tuple[float, float], list[EffectiveKey]] = defaultdict(list)
+        for k in keys:
+            by_view[k.view].append(k)
+        self.views = sorted(by_view)
+        self.n_points = len(keys[0].points)
+        n_v, n_l = len(self.views), len(layers)
+        self.points = np.zeros((n_l, n_v, self.n_points, 2))
+        self.sharpness = np.zeros((n_l, n_v, self.n_points))
+        #: views whose keys are distinct 3D lines for the anchor: drawn and symmetric ones
+        self.line_views = np.zeros(n_v, dtype=bool)
+        for v, view in enumerate(self.views):
+            ks = sorted(by_view[view], key=lambda k: k.time)
+            times = np.array([k.time for k in ks])
+            self.line_views[v] = any(k.source in ("drawn", "symmetric") for k in ks)
+            for li, t in enumerate(layers):
+                lo, hi, a = _time_lerp(times, float(t))
+                self.points[li, v] = (1 - a) * ks[lo].points + a * ks[hi].points
+                self.sharpness[li, v] = (1 - a) * ks[lo].sharpness + a * ks[hi].sharpness
+        #: control points per key in Bézier form
+        self.n_out = to_bezier(np.zeros((self.n_points, 2)), stroke.curve, stroke.closed).shape[0]
+        self.reference = keys[0].points - keys[0].points.mean(axis=0)
+
+
+class Evaluator:
+    """A model compiled for posing. Build with `evaluator_for`; call `pose`."""
+
+    def __init__(self, model: Model) -> None:
+        self.model = model
+        strokes = model.strokes
+        self.n_strokes = len(strokes)
+        times = sorted({float(k.time) for s in strokes for k in s.keys}) or [0.0]
+        self.layers = np.array(times)
+        sk = [StrokeKeys(s, self.layers) for s in strokes]
+        self.stroke_keys = sk
+        n_l = len(self.layers)
+
+        # view sets shared by strokes with the same key views: one triangulation each
+        set_ids: dict[tuple[tuple[float, float], ...], int] = {}
+        stroke_set = []
+        for k in sk:
+            stroke_set.append(set_ids.setdefault(tuple(k.views), len(set_ids)))
+        view_sets = [np.array(v, dtype=float) for v in set_ids]
+        self.weights = ViewWeights(view_sets)
+        self._stroke_set = np.array(stroke_set, dtype=np.intp)
+
+        # anchors per layer, then groups share their members' mean
+        anchors = np.zeros((n_l, self.n_strokes, 3))
+        for li in range(n_l):
+            ms, bs = [], []
+            for k in sk:
+                views = np.array(k.views, dtype=float)[k.line_views]
+                centres = k.points[li][k.line_views].mean(axis=1)
+                m, b = normal_equations(views, centres)
+                ms.append(m)
+                bs.append(b)
+            if ms:
+                anchors[li] = solve_anchors(np.array(ms), np.array(bs))
+        self.auto = np.array([s.anchor == "auto" for s in strokes], dtype=bool)
+        self.warnings: list[str] = []
+        self._check_anchors(sk, anchors[0])
+        index = {s.id: i for i, s in enumerate(strokes)}
+        self.group_of: dict[str, str] = {}
+        for g in model.groups:
+            members = [index[m] for m in g.strokes if m in index]
+            auto_members = [i for i in members if self.auto[i]] or members
+            if not members:
+                continue
+            for i in members:
+                if not self.auto[i]:
+                    self.warnings.append(f"group {g.id!r}: stroke {strokes[i].label!r} has anchor mode none, "
+                                         "so it keeps its own 2D position")
+            shared = anchors[:, auto_members].mean(axis=1)
+            for i in members:
+                anchors[:, i] = shared
+                self.group_of[strokes[i].id] = g.id
+        self.anchors = anchors
+
+        # per slot (stroke, view): centre offset, rotation, de-rotated shape, per layer
+        polar = model.shape_blend == "polar"
+        slot_base, pt_slot_base, n_slots, n_slot_pts = [], [], 0, 0
+        cen_l, th_l, d_l = [], [], []
+        for i, k in enumerate(sk):
+            slot_base.append(n_slots)
+            pt_slot_base.append(n_slot_pts)
+            n_v = len(k.views)
+            n_slots += n_v
+            n_slot_pts += n_v * k.n_out
+            centre = k.points.mean(axis=2)  # (L, V, 2)
+            q = k.points - centre[:, :, None, :]
+            if polar:
+                ref = k.reference
+                dot = np.einsum("lvnc,nc->lv", q, ref)
+                cross = np.einsum("lvn,n->lv", q[..., 1], ref[:, 0]) - np.einsum("lvn,n->lv", q[..., 0], ref[:, 1])
+                theta = np.arctan2(cross, dot)
+            else:
+                theta = np.zeros(centre.shape[:2])
+            derot = np.einsum("lvab,lvnb->lvna", rot2(-theta), q)
+            # each key's curve in Bézier form, so posing only blends control polygons: the conversion
+            # is linear and commutes with the rotation and translation applied at pose time
+            derot = to_bezier(derot, k.stroke.curve, k.stroke.closed, k.sharpness)
+            if self.auto[i]:
+                views = np.array(k.views, dtype=float)
+                r = rotation(views[:, 0], views[:, 1])  # (V, 3, 3)
+                proj = np.einsum("vab,lb->lva", r[:, :2, :], anchors[:, i])
+                centre = centre - proj
+            cen_l.append(centre)
+            th_l.append(theta)
+            d_l.append(derot.reshape(n_l, -1, 2))
+        self._slot_base = np.array(slot_base, dtype=np.intp)
+        self._cen = _as_complex(np.concatenate(cen_l, axis=1) if cen_l else np.zeros((n_l, 0, 2)))
+        self._theta = np.concatenate(th_l, axis=1) if th_l else np.zeros((n_l, 0))
+        self._derot = _as_complex(np.concatenate(d_l, axis=1) if d_l else np.zeros((n_l, 0, 2)))
+
+        # per output control point: its stroke, and where its slot rows start
+        n_out = np.array([k.n_out for k in sk], dtype=np.intp)
+        self._pt_stroke = np.repeat(np.arange(self.n_strokes), n_out)
+        out_off = np.concatenate([[0], np.cumsum(n_out)])
+        self._local = np.arange(int(out_off[-1])) - out_off[self._pt_stroke]
+        self._slot_pt_base = np.array(pt_slot_base, dtype=np.intp)
+        self._n_out = n_out
+        self._out_off = out_off.tolist()
+        self._meta = [(s.id, s.closed, s.style, s.name) for s in strokes]
+        self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)
+
+    def _check_anchors(self, sk: list[StrokeKeys], anchors: NDArray[np.float64]) -> None:
+        """Warn where an anchor is a guess: one view only, or key views that disagree."""
+        for i, k in enumerate(sk):
+            if not self.auto[i]:
+                continue
+            views = np.array(k.views, dtype=float)[k.line_views]
+            label = k.stroke.label
+            directions = {view_key(y, p) for y, p in views}
+            if len(directions) == 1:
+                self.warnings.append(f"stroke {label!r}: drawn in one view only, so its depth is unknown "
+                                     "(its anchor sits at depth 0 of that view)")
+                continue
+            r = rotation(views[:, 0], views[:, 1])[:, :2, :]
+            centres = k.points[0][k.line_views].mean(axis=1)
+            miss = np.linalg.norm(np.einsum("kab,b->ka", r, anchors[i]) - centres, axis=1).max()
+            if miss > ANCHOR_DISAGREEMENT_PX:
+                self.warnings.append(f"stroke {label!r}: its key views disagree about its position by up to "
+                                     f"{miss:.0f} px; redraw one of them, or use anchor mode none")
+
+    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0) -> Frame:
+        """The model seen from (yaw°, pitch°), image rolled by ``roll``°, at ``time``."""
+        for name, value in (("yaw", yaw), ("pitch", pitch), ("roll", roll), ("time", time)):
+            if not math.isfinite(value):
+                raise ViewError(f"{name} must be a finite number, got {value!r}")
+        if not -90.0 <= pitch <= 90.0:
+            raise ViewError(f"pitch must lie in −90..90 degrees, got {pitch:g}")
+        canvas = self.model.canvas
+        yaw_w = wrap_yaw_scalar(float(yaw))
+        if self.n_strokes == 0:
+            return Frame(canvas.width, canvas.height, canvas.background, (), yaw_w, pitch, roll, time)
+        points, depth = self.pose_arrays(yaw_w, pitch, roll, time)
+        order = paint_order(depth, yaw_w, pitch)
+        meta, off = self._meta, self._out_off
+
+        def build() -> tuple[Drawable, ...]:
+            out = []
+            for i in order:
+                sid, closed, style, name = meta[i]
+                out.append(Drawable(sid, points[off[i]:off[i + 1]], closed, style, float(depth[i]), name))
+            return tuple(out)
+
+        return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
+                     _lazy=build)
+
+    def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
+        """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,).
+
+        Points are complex numbers (x + iy) inside, so that a rotation is one multiplication.
+        """
+        l0, l1, a = _time_lerp(self.layers, time)
+        idx, w = self.weights.query(yaw, pitch)
+        idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)  # (S, 3)
+        slots = self._slot_base[:, None] + idx
+        th = self._theta[l0].take(slots)
+        cen = self._cen[l0].take(slots)
+        if a:
+            th = th + a * _wrap_rad(self._theta[l1, slots] - th)
+            cen = cen + a * (self._cen[l1, slots] - cen)
+        heavy = np.take_along_axis(th, np.argmax(w, axis=1)[:, None], axis=1)
+        theta = (w * (heavy + _wrap_rad(th - heavy))).sum(axis=1)
+        anchor = self.anchors[l0]
+        if a:
+            anchor = anchor + a * (self.anchors[l1] - anchor)
+        ra = anchor @ rotation_of_view(yaw, pitch).T  # (S, 3)
+        base = (w * cen).sum(axis=1) + (ra[:, 0] + 1j * ra[:, 1]) * self.auto  # (S,) complex
+        coef = w * np.exp(1j * theta)[:, None]  # (S, 3): weight and rotation of each corner's shape
+
+        # per output control point (M of them), corners along axis 0: gathers with take, which is
+        # several times faster than fancy indexing on this hot path
+        ps = self._pt_stroke
+        corner_rows = (self._slot_pt_base + idx.T * self._n_out).take(ps, axis=1) + self._local  # (3, M)
+        coef = coef.T.take(ps, axis=1)
+        shape = self._derot[l0].take(corner_rows)
+        if a:
+            shape = shape + a * (self._derot[l1].take(corner_rows) - shape)
+        out = shape[0] * coef[0] + shape[1] * coef[1] + shape[2] * coef[2] + base.take(ps)
+        if roll:
+            out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
+        out += self._half
+        return out.view(np.float64).reshape(-1, 2), ra[:, 2]
+
+
+_CACHE: dict[int, Evaluator] = {}
+
+
+def evaluator_for(model: Model) -> Evaluator:
+    """The compiled evaluator of ``model``, built on first use and kept while the model lives."""
+    key = id(model)
+    ev = _CACHE.get(key)
+    if ev is None or ev.model is not model:
+        ev = Evaluator(model)
+        _CACHE[key] = ev
+        weakref.finalize(model, _CACHE.pop, key, None)
+    return ev

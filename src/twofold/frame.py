@@ -1,0 +1,109 @@
+"""`Frame`: one evaluated view of a model, independent of any output format.
+
+A frame lists its drawables in paint order (back to front). Each drawable is a cubic Bézier path in
+canvas pixels (origin at the canvas's top-left corner, y down) with the stroke's style, its depth and
+its stroke id. Every renderer reads frames only.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from twofold.model.core import Style
+
+
+@dataclass(frozen=True, eq=False)
+class Drawable:
+    """One painted path.
+
+    points : (M, 2) float
+        Cubic Bézier control polygon in canvas pixels: P0, then (C1, C2, P) per segment. A closed path
+        has 3k points and its last segment returns to P0; an open one has 3k + 1.
+    depth : float
+        The anchor's depth in the view (larger is nearer); ``nan`` for strokes without an anchor.
+    """
+
+    stroke_id: str
+    points: NDArray[np.float64]
+    closed: bool
+    style: Style
+    depth: float
+    name: str | None = None
+
+
+class Frame:
+    """The ordered drawables of one view, with the canvas they sit on.
+
+    Frames made by the evaluator keep their geometry as one array and build `Drawable` objects only
+    when ``drawables`` is first read, so that posing stays cheap.
+    """
+
+    __slots__ = ("width", "height", "background", "yaw_deg", "pitch_deg", "roll_deg", "time", "warnings",
+                 "_drawables", "_lazy")
+
+    def __init__(self, width: float, height: float, background: str | None,
+                 drawables: tuple[Drawable, ...] | None = None, yaw_deg: float = 0.0, pitch_deg: float = 0.0,
+                 roll_deg: float = 0.0, time: float = 0.0, warnings: tuple[str, ...] = (),
+                 _lazy: Callable[[], tuple[Drawable, ...]] | None = None) -> None:
+        if drawables is None and _lazy is None:
+            drawables = ()
+        self.width = width
+        self.height = height
+        self.background = background
+        self.yaw_deg = yaw_deg
+        self.pitch_deg = pitch_deg
+        self.roll_deg = roll_deg
+        self.time = time
+        self.warnings = tuple(warnings)
+        self._drawables = None if drawables is None else tuple(drawables)
+        self._lazy = _lazy
+
+    @property
+    def drawables(self) -> tuple[Drawable, ...]:
+        """The drawables in paint order, back to front."""
+        if self._drawables is None:
+            assert self._lazy is not None
+            self._drawables = self._lazy()
+            self._lazy = None
+        return self._drawables
+
+    def __repr__(self) -> str:
+        return (f"Frame(yaw={self.yaw_deg:g}, pitch={self.pitch_deg:g}, roll={self.roll_deg:g}, "
+                f"time={self.time:g}, {len(self.drawables)} drawables)")
+
+    @property
+    def order(self) -> list[str]:
+        """Stroke ids back to front."""
+        return [d.stroke_id for d in self.drawables]
+
+    def drawable(self, stroke_id: str) -> Drawable:
+        for d in self.drawables:
+            if d.stroke_id == stroke_id:
+                return d
+        raise KeyError(stroke_id)
+
+    def to_svg(self, size: int | None = None) -> str:
+        """This frame as an SVG 1.1 document; ``size`` sets the longer side in pixels."""
+        from twofold.render.svg import frame_to_svg
+
+        return frame_to_svg(self, size=size)
+
+    def to_png(self, path: str | os.PathLike[str], size: int = 512) -> None:
+        """Write this frame as a PNG whose longer side is ``size`` pixels (atomically)."""
+        from twofold.render.raster import write_png
+
+        write_png(self, path, size=size)
+
+    def to_rgba(self, size: int = 512) -> NDArray[np.uint8]:
+        """This frame rasterised: (H, W, 4) uint8, longer side ``size``."""
+        from twofold.render.raster import rasterize
+
+        return rasterize(self, size=size)
+
+    def _repr_svg_(self) -> str:
+        return self.to_svg(size=min(512, int(max(self.width, self.height))))

@@ -1,0 +1,1 @@
+"""Files: the twofold JSON format and atomic writes."""

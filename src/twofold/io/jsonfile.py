@@ -1,0 +1,364 @@
+"""The twofold model file: one self-describing JSON document (``"format": "twofold"``, version 1).
+
+Reading checks, in order: the bytes are UTF-8 JSON (else the line and column), every number is finite
+(else its JSON pointer), the format and version, the JSON Schema shipped beside this module (unknown and
+missing fields, types, ranges), then the rules a schema cannot say (point counts across keys, curve
+layouts, duplicate keys, group members). Every problem is reported with its JSON pointer; a model is
+built only from a document without problems. Writing is atomic. See ``docs/format.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from twofold.errors import FileFormatError, ModelError
+from twofold.evaluate.curves import bezier_point_count_ok, min_spline_points
+from twofold.evaluate.views import view_key
+from twofold.io.atomic import write_text_atomic
+from twofold.model.core import (
+    Canvas,
+    DeriveSwitches,
+    Group,
+    KeyDrawing,
+    Metadata,
+    Model,
+    Stroke,
+    Style,
+)
+
+FORMAT = "twofold"
+VERSION = 1
+SCHEMA_FILE = "twofold-model-v1.schema.json"
+
+Problem = tuple[str, str]
+
+
+class _NonFinite:
+    """Stands in for NaN or an infinity while parsing, so that its place can be reported."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+
+def pointer(parts: tuple[Any, ...] | list[Any]) -> str:
+    """A JSON pointer (RFC 6901) from path parts."""
+    return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
+
+
+def parse_json(text: str, source: str) -> Any:
+    """Parse ``text``; syntax errors name line and column, non-finite numbers their JSON pointer."""
+    def parse_float(s: str) -> float | _NonFinite:
+        v = float(s)
+        return v if math.isfinite(v) else _NonFinite(s)
+
+    try:
+        doc = json.loads(text, parse_constant=_NonFinite, parse_float=parse_float)
+    except json.JSONDecodeError as e:
+        raise FileFormatError(f"{source}: line {e.lineno}, column {e.colno}: not valid JSON: {e.msg}") from None
+    bad = list(_find_non_finite(doc, ()))
+    if bad:
+        raise ModelError([(p, f"{t} is not a finite number") for p, t in bad], source)
+    return doc
+
+
+def _find_non_finite(node: Any, path: tuple[Any, ...]):  # noqa: ANN202
+    if isinstance(node, _NonFinite):
+        yield pointer(path), node.text
+    elif isinstance(node, dict):
+        for k, v in node.items():
+            yield from _find_non_finite(v, (*path, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _find_non_finite(v, (*path, i))
+
+
+def read_document(path: str | os.PathLike[str]) -> Any:
+    """The parsed JSON of a model file, or a `FileFormatError` saying why it can't be read."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise FileFormatError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise FileFormatError(f"{p}: is a folder, not a model file") from None
+    except OSError as e:
+        raise FileFormatError(f"{p}: cannot be read: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise FileFormatError(f"{p}: byte {e.start}: not UTF-8 text, so not a twofold JSON file") from None
+    return parse_json(text, str(p))
+
+
+@lru_cache(maxsize=1)
+def schema() -> dict[str, Any]:
+    """The JSON Schema of version 1 of the format, as shipped in the package."""
+    text = resources.files("twofold.io").joinpath("schema", SCHEMA_FILE).read_text("utf-8")
+    return json.loads(text)
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, bool):
+        return f"boolean {str(value).lower()}"
+    if isinstance(value, (int, float)):
+        return f"number {value!r}"
+    if isinstance(value, str):
+        return f"string {value!r}" if len(value) < 40 else "a string"
+    if value is None:
+        return "null"
+    if isinstance(value, list):
+        return f"an array of {len(value)}"
+    return "an object"
+
+
+def _schema_problems(doc: Any) -> list[Problem]:
+    from jsonschema import Draft202012Validator
+
+    validator = Draft202012Validator(schema())
+    out: list[Problem] = []
+    for err in sorted(validator.iter_errors(doc), key=lambda e: (list(map(str, e.absolute_path)), e.message)):
+        where = list(err.absolute_path)
+        kind = err.validator
+        if kind == "additionalProperties":
+            allowed = sorted(err.schema.get("properties", {}))
+            for extra in sorted(set(err.instance) - set(allowed)):
+                out.append((pointer([*where, extra]),
+                            f"unknown field {extra!r} (expected one of: {', '.join(allowed)})"))
+        elif kind == "required":
+            missing = [r for r in err.validator_value if r not in err.instance]
+            for m in missing:
+                out.append((pointer(where), f"missing required field {m!r}"))
+        elif kind == "type":
+            want = err.validator_value
+            want = " or ".join(want) if isinstance(want, list) else want
+            out.append((pointer(where), f"expected {want}, found {_describe(err.instance)}"))
+        elif kind == "enum":
+            opts = ", ".join(repr(v) for v in err.validator_value)
+            out.append((pointer(where), f"expected one of {opts}, found {_describe(err.instance)}"))
+        elif kind in ("minimum", "maximum", "exclusiveMinimum"):
+            out.append((pointer(where), f"{err.instance!r} is out of range ({kind} {err.validator_value})"))
+        elif kind in ("minItems", "maxItems"):
+            out.append((pointer(where), f"{len(err.instance)} items, {kind} is {err.validator_value}"))
+        else:
+            out.append((pointer(where), err.message))
+    return out
+
+
+def _point_count_problem(curve: str, closed: bool, n: int) -> str | None:
+    if curve == "bezier" and not bezier_point_count_ok(n, closed):
+        shape = "3k (closed)" if closed else "3k + 1 (open)"
+        return f"{n} points, but a {'closed' if closed else 'open'} Bézier stroke needs {shape} control points"
+    if curve == "spline" and n < min_spline_points(closed):
+        return f"{n} points, but a {'closed' if closed else 'open'} spline needs at least {min_spline_points(closed)}"
+    return None
+
+
+def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
+    out: list[Problem] = []
+    strokes = doc.get("strokes", [])
+    seen_ids: dict[str, int] = {}
+    for si, s in enumerate(strokes):
+        sid = s["id"]
+        if sid in seen_ids:
+            out.append((f"/strokes/{si}/id", f"stroke id {sid!r} is already used by /strokes/{seen_ids[sid]}"))
+        else:
+            seen_ids[sid] = si
+        curve, closed = s.get("curve", "spline"), s.get("closed", True)
+        keys = s["keys"]
+        n0 = len(keys[0]["points"])
+        slots: dict[tuple[float, float, float], int] = {}
+        for ki, k in enumerate(keys):
+            n = len(k["points"])
+            where = f"/strokes/{si}/keys/{ki}"
+            if ki > 0 and n != n0:
+                out.append((f"{where}/points", f"{n} points, but key 0 of this stroke has {n0}"))
+            elif ki == 0 or n == n0:
+                msg = _point_count_problem(curve, closed, n)
+                if msg and ki == 0:
+                    out.append((f"{where}/points", msg))
+            if "sharp" in k and len(k["sharp"]) != n:
+                out.append((f"{where}/sharp", f"{len(k['sharp'])} flags, but the key has {n} points"))
+            slot = (*view_key(k["yaw"], k["pitch"]), float(k.get("time", 0.0)))
+            if slot in slots:
+                out.append((where, f"a second drawn key at view ({k['yaw']:g}°, {k['pitch']:g}°) and time "
+                                   f"{slot[2]:g}: key {slots[slot]} is there already"))
+            else:
+                slots[slot] = ki
+    group_ids: dict[str, int] = {}
+    member_of: dict[str, str] = {}
+    for gi, g in enumerate(doc.get("groups", [])):
+        if g["id"] in group_ids:
+            out.append((f"/groups/{gi}/id", f"group id {g['id']!r} is already used by /groups/{group_ids[g['id']]}"))
+        group_ids.setdefault(g["id"], gi)
+        for mi, m in enumerate(g["strokes"]):
+            where = f"/groups/{gi}/strokes/{mi}"
+            if m not in seen_ids:
+                out.append((where, f"no stroke has the id {m!r}"))
+            elif m in member_of:
+                out.append((where, f"stroke {m!r} is already in group {member_of[m]!r}"))
+            else:
+                member_of[m] = g["id"]
+    return out
+
+
+def check_document(doc: Any) -> list[Problem]:
+    """Every problem of a parsed document, as (JSON pointer, message); empty when valid."""
+    if not isinstance(doc, dict):
+        return [("", f"expected a JSON object with \"format\": \"twofold\", found {_describe(doc)}")]
+    if doc.get("format") != FORMAT:
+        found = _describe(doc["format"]) if "format" in doc else "no format field"
+        return [("/format", f"not a twofold model: expected \"format\": \"twofold\", found {found}")]
+    if doc.get("version") != VERSION:
+        v = doc.get("version")
+        if isinstance(v, int) and not isinstance(v, bool) and v > VERSION:
+            return [("/version", f"version {v} is newer than this twofold reads (version {VERSION})")]
+        return [("/version", f"expected version {VERSION}, found {_describe(v) if 'version' in doc else 'none'}")]
+    problems = _schema_problems(doc)
+    if problems:
+        return problems
+    return _semantic_problems(doc)
+
+
+def model_from_document(doc: dict[str, Any]) -> Model:
+    """Build a `Model` from a document that `check_document` accepts."""
+    strokes = []
+    for s in doc.get("strokes", []):
+        st = s.get("style", {})
+        style = Style(fill=st.get("fill"), stroke=st.get("stroke", "#000000"),
+                      stroke_width=float(st.get("width", 2.0)), opacity=float(st.get("opacity", 1.0)))
+        d = s.get("derive", {})
+        derive = DeriveSwitches(reverse=d.get("reverse", True), poles=d.get("poles", True),
+                                symmetric=d.get("symmetric", False))
+        keys = tuple(
+            KeyDrawing(float(k["yaw"]), float(k["pitch"]), np.array(k["points"], dtype=float),
+                       float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None)
+            for k in s["keys"]
+        )
+        strokes.append(Stroke(id=s["id"], keys=keys, name=s.get("name"), style=style,
+                              closed=s.get("closed", True), curve=s.get("curve", "spline"),
+                              anchor=s.get("anchor", "auto"), derive=derive))
+    groups = tuple(Group(g["id"], tuple(g["strokes"]), g.get("name")) for g in doc.get("groups", []))
+    c = doc.get("canvas", {})
+    canvas = Canvas(float(c.get("width", 512.0)), float(c.get("height", 512.0)), c.get("background", "#ffffff"))
+    md = doc.get("metadata", {})
+    metadata = Metadata(md.get("name"), md.get("author"), md.get("license"), md.get("description"))
+    blend = doc.get("interpolation", {}).get("shape", "polar")
+    return Model(tuple(strokes), groups, canvas, metadata, blend)
+
+
+def _num(v: float) -> float | int:
+    f = float(v)
+    return int(f) if f.is_integer() and abs(f) < 2**53 else f
+
+
+def document_from_model(model: Model) -> dict[str, Any]:
+    """The JSON document of ``model``; every field is written, so loading it gives back an equal model."""
+    md = {k: v for k, v in (("name", model.metadata.name), ("author", model.metadata.author),
+                            ("license", model.metadata.license),
+                            ("description", model.metadata.description)) if v is not None}
+    strokes = []
+    for s in model.strokes:
+        entry: dict[str, Any] = {"id": s.id}
+        if s.name is not None:
+            entry["name"] = s.name
+        entry.update({
+            "closed": s.closed, "curve": s.curve, "anchor": s.anchor,
+            "style": {"fill": s.style.fill, "stroke": s.style.stroke, "width": _num(s.style.stroke_width),
+                      "opacity": _num(s.style.opacity)},
+            "derive": {"reverse": s.derive.reverse, "poles": s.derive.poles, "symmetric": s.derive.symmetric},
+        })
+        keys = []
+        for k in s.keys:
+            kd: dict[str, Any] = {"yaw": _num(k.yaw_deg), "pitch": _num(k.pitch_deg), "time": _num(k.time),
+                                  "points": [[_num(x), _num(y)] for x, y in k.points]}
+            if k.sharp is not None and k.sharp.any():
+                kd["sharp"] = [bool(b) for b in k.sharp]
+            keys.append(kd)
+        entry["keys"] = keys
+        strokes.append(entry)
+    groups = []
+    for g in model.groups:
+        ge: dict[str, Any] = {"id": g.id}
+        if g.name is not None:
+            ge["name"] = g.name
+        ge["strokes"] = list(g.strokes)
+        groups.append(ge)
+    return {
+        "format": FORMAT, "version": VERSION, "metadata": md,
+        "canvas": {"width": _num(model.canvas.width), "height": _num(model.canvas.height),
+                   "background": model.canvas.background},
+        "interpolation": {"shape": model.shape_blend},
+        "strokes": strokes, "groups": groups,
+    }
+
+
+def dumps(doc: Any, indent: int = 2) -> str:
+    """JSON text with objects indented and arrays of numbers (points) kept on one line."""
+    def flat(v: Any) -> bool:
+        return not isinstance(v, (dict, list)) or (isinstance(v, list) and all(not isinstance(x, (dict, list)) for x in v))
+
+    def enc(v: Any, level: int) -> str:
+        pad, inner = " " * (indent * level), " " * (indent * (level + 1))
+        if isinstance(v, dict):
+            if not v:
+                return "{}"
+            items = [f"{inner}{json.dumps(k, ensure_ascii=False)}: {enc(x, level + 1)}" for k, x in v.items()]
+            return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+        if isinstance(v, list):
+            if all(flat(x) for x in v) and all(isinstance(x, list) for x in v) and v:
+                return "[" + ", ".join(json.dumps(x, allow_nan=False) for x in v) + "]"
+            if all(not isinstance(x, (dict, list)) for x in v):
+                return json.dumps(v, ensure_ascii=False, allow_nan=False)
+            return "[\n" + ",\n".join(inner + enc(x, level + 1) for x in v) + "\n" + pad + "]"
+        return json.dumps(v, ensure_ascii=False, allow_nan=False)
+
+    return enc(doc, 0) + "\n"
+
+
+def load(path: str | os.PathLike[str]) -> Model:
+    """Read a model file; raises `FileFormatError` or `ModelError` (every problem, with its place)."""
+    doc = read_document(path)
+    problems = check_document(doc)
+    if problems:
+        raise ModelError(problems, str(path))
+    return model_from_document(doc)
+
+
+def loads(text: str, source: str = "<string>") -> Model:
+    """`load` for JSON text."""
+    doc = parse_json(text, source)
+    problems = check_document(doc)
+    if problems:
+        raise ModelError(problems, source)
+    return model_from_document(doc)
+
+
+def save(model: Model, path: str | os.PathLike[str]) -> None:
+    """Write ``model`` to ``path`` atomically (a temporary file, then a rename)."""
+    doc = document_from_model(model)
+    problems = check_document(json.loads(json.dumps(doc)))
+    if problems:
+        raise ModelError(problems, f"{path} (not written)")
+    write_text_atomic(path, dumps(doc))
+
+
+def validate(path: str | os.PathLike[str]) -> list[Problem]:
+    """Every problem of a model file as (JSON pointer, message); empty when valid.
+
+    A file that cannot be read at all gives a single problem at the root pointer.
+    """
+    try:
+        doc = read_document(path)
+    except ModelError as e:
+        return e.problems
+    except FileFormatError as e:
+        return [("", str(e))]
+    return check_document(doc)

@@ -1,0 +1,175 @@
+"""The authored 2.5D cartoon model: what the artist drew, nothing computed.
+
+Every class is a frozen dataclass; point arrays are read-only numpy arrays, so a model can be shared
+between evaluators and threads without copies. Editing makes a new value (``dataclasses.replace``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+CurveKind = Literal["bezier", "spline"]
+AnchorMode = Literal["auto", "none"]
+ShapeBlend = Literal["polar", "linear"]
+
+CURVE_KINDS: tuple[str, ...] = ("bezier", "spline")
+ANCHOR_MODES: tuple[str, ...] = ("auto", "none")
+SHAPE_BLENDS: tuple[str, ...] = ("polar", "linear")
+
+
+def _frozen_array(values: ArrayLike, dtype: type, ndim: int) -> NDArray:
+    arr: NDArray = np.array(values, dtype=dtype)
+    if arr.ndim != ndim:
+        arr = arr.reshape((-1, 2) if ndim == 2 else (-1,))
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class Style:
+    """How a stroke is painted. Colours are CSS colour strings; ``None`` means not painted."""
+
+    fill: str | None = None
+    stroke: str | None = "#000000"
+    stroke_width: float = 2.0
+    opacity: float = 1.0
+
+
+@dataclass(frozen=True)
+class DeriveSwitches:
+    """Which derived key views (Rivers §5.3) a stroke gets from its drawn keys."""
+
+    reverse: bool = True
+    poles: bool = True
+    symmetric: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class KeyDrawing:
+    """One drawing of a stroke in one view at one time.
+
+    points : (N, 2) float
+        Control points in the view's screen space: pixels, x right, y down, model origin at (0, 0).
+        For ``bezier`` strokes the SVG layout: P0, then (C1, C2, P) per segment; a closed curve omits the
+        final repetition of P0, so it has 3k points, an open one 3k + 1.
+        For ``spline`` strokes: the on-curve handles.
+    sharp : (N,) bool
+        Per handle of a ``spline`` stroke: a sharp corner instead of a smooth pass. Ignored for ``bezier``.
+    """
+
+    yaw_deg: float
+    pitch_deg: float
+    points: NDArray[np.float64]
+    time: float = 0.0
+    sharp: NDArray[np.bool_] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "points", _frozen_array(self.points, np.float64, 2))
+        sharp = self.sharp
+        if sharp is None:
+            sharp = np.zeros(len(self.points), dtype=bool)
+        object.__setattr__(self, "sharp", _frozen_array(sharp, np.bool_, 1))
+
+    @property
+    def view(self) -> tuple[float, float]:
+        return (float(self.yaw_deg), float(self.pitch_deg))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, KeyDrawing):
+            return NotImplemented
+        return (
+            self.yaw_deg == other.yaw_deg
+            and self.pitch_deg == other.pitch_deg
+            and self.time == other.time
+            and self.points.shape == other.points.shape
+            and bool(np.array_equal(self.points, other.points))
+            and bool(np.array_equal(np.asarray(self.sharp), np.asarray(other.sharp)))
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class Stroke:
+    """One stroke of the cartoon: its style, its curve and its key drawings."""
+
+    id: str
+    keys: tuple[KeyDrawing, ...]
+    name: str | None = None
+    style: Style = field(default_factory=Style)
+    closed: bool = True
+    curve: CurveKind = "spline"
+    anchor: AnchorMode = "auto"
+    derive: DeriveSwitches = field(default_factory=DeriveSwitches)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "keys", tuple(self.keys))
+
+    @property
+    def label(self) -> str:
+        """The name if it has one, else the id: what messages call the stroke."""
+        return self.name or self.id
+
+
+@dataclass(frozen=True)
+class Group:
+    """Strokes that share one 3D anchor and move as one billboard (Rivers §5.2, grouping)."""
+
+    id: str
+    strokes: tuple[str, ...]
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "strokes", tuple(self.strokes))
+
+
+@dataclass(frozen=True)
+class Canvas:
+    """The drawing area in pixels; the model origin sits at its centre."""
+
+    width: float = 512.0
+    height: float = 512.0
+    background: str | None = "#ffffff"
+
+
+@dataclass(frozen=True)
+class Metadata:
+    name: str | None = None
+    author: str | None = None
+    license: str | None = None
+    description: str | None = None
+
+
+@dataclass(frozen=True)
+class Model:
+    """A 2.5D cartoon model: strokes with key drawings, groups, canvas and metadata.
+
+    ``shape_blend`` picks how shapes are blended across key views: ``polar`` (default) separates each
+    key's rotation from its shape, ``linear`` blends the points as the paper does.
+    """
+
+    strokes: tuple[Stroke, ...]
+    groups: tuple[Group, ...] = ()
+    canvas: Canvas = field(default_factory=Canvas)
+    metadata: Metadata = field(default_factory=Metadata)
+    shape_blend: ShapeBlend = "polar"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "strokes", tuple(self.strokes))
+        object.__setattr__(self, "groups", tuple(self.groups))
+
+    def stroke(self, stroke_id: str) -> Stroke:
+        for s in self.strokes:
+            if s.id == stroke_id:
+                return s
+        raise KeyError(stroke_id)
+
+    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0):  # noqa: ANN201
+        """Evaluate the model in the view (yaw°, pitch°), rolled by ``roll``° at ``time``: a `Frame`."""
+        from twofold.evaluate.pose import evaluator_for
+
+        return evaluator_for(self).pose(yaw, pitch, roll, time)

@@ -2,7 +2,7 @@
 
 import os
 
-from twofold.errors import FileFormatError, ModelError, RenderError, TwofoldError
+from twofold.errors import FileFormatError, ModelError, OutputError, RenderError, TwofoldError, ViewError
 from twofold.frame import Drawable, Frame
 from twofold.model import Canvas, DeriveSwitches, Group, KeyDrawing, Metadata, Model, Stroke, Style
 
@@ -25,5 +25,5 @@ def save(model: Model, path: str | os.PathLike[str]) -> None:
 
 __all__ = [
     "Canvas", "DeriveSwitches", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
-    "Model", "ModelError", "RenderError", "Stroke", "Style", "TwofoldError", "load", "save",
+    "Model", "ModelError", "OutputError", "RenderError", "Stroke", "Style", "TwofoldError", "ViewError", "load", "save",
 ]

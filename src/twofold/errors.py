@@ -25,8 +25,12 @@ class FileFormatError(TwofoldError):
     """A file that cannot be read at all (not JSON, wrong format or version)."""
 
 
+class OutputError(TwofoldError):
+    """A file that cannot be written where it was asked for (its folder does not exist)."""
+
+
 class RenderError(TwofoldError):
-    """An output that cannot be written (unknown extension, missing folder, bad size)."""
+    """An output that cannot be rendered (unknown kind, bad size, bad colour)."""
 
 
 class ViewError(TwofoldError):

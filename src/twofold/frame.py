@@ -25,7 +25,9 @@ class Drawable:
         Cubic Bézier control polygon in canvas pixels: P0, then (C1, C2, P) per segment. A closed path
         has 3k points and its last segment returns to P0; an open one has 3k + 1.
     depth : float
-        The anchor's depth in the view (larger is nearer); ``nan`` for strokes without an anchor.
+        The anchor's depth in the view (larger is nearer). A stroke with anchor mode ``none`` is not
+        placed by its anchor, but is still ordered by it: its depth is that of the anchor its key views
+        give.
     """
 
     stroke_id: str

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError, RenderError
 from twofold.frame import Drawable, Frame
 from twofold.model.core import Style
 from twofold.render import raster
@@ -183,7 +183,7 @@ def test_write_png(tmp_path: Path, scene: Frame) -> None:
 
 
 def test_write_png_into_a_missing_folder(tmp_path: Path) -> None:
-    with pytest.raises(RenderError, match="does not exist"):
+    with pytest.raises(OutputError, match="does not exist"):
         write_png(red_square(), tmp_path / "missing" / "x.png")
     assert list(tmp_path.iterdir()) == []
 

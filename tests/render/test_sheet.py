@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError, RenderError
 from twofold.frame import Drawable, Frame
 from twofold.model.core import Style
 from twofold.render.sheet import contact_sheet_png, contact_sheet_svg, view_label, write_contact_sheet
@@ -96,6 +96,6 @@ def test_write_contact_sheet(tmp_path: Path, views: list[Frame], ext: str) -> No
 def test_write_contact_sheet_errors(tmp_path: Path, views: list[Frame]) -> None:
     with pytest.raises(RenderError, match="supported: .svg, .png"):
         write_contact_sheet(views, tmp_path / "sheet.pdf")
-    with pytest.raises(RenderError, match="does not exist"):
+    with pytest.raises(OutputError, match="does not exist"):
         write_contact_sheet(views, tmp_path / "nope" / "sheet.png")
     assert list(tmp_path.iterdir()) == []

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError, RenderError
 from twofold.frame import Drawable, Frame
 from twofold.model.core import Style
 from twofold.render.svg import frame_to_svg, pixel_size, write_svg
@@ -202,5 +202,5 @@ def test_write_svg_is_atomic_and_matches(tmp_path: Path, frame: Frame) -> None:
 
 
 def test_write_svg_into_a_missing_folder_is_a_render_error(tmp_path: Path, frame: Frame) -> None:
-    with pytest.raises(RenderError, match="does not exist"):
+    with pytest.raises(OutputError, match="does not exist"):
         write_svg(frame, tmp_path / "nope" / "f.svg")

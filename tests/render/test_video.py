@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError, RenderError
 from twofold.frame import Drawable, Frame
 from twofold.model.core import Style
 from twofold.render.video import animation_kind, write_animation
@@ -123,7 +123,7 @@ def test_unknown_extension_fails_before_rendering(tmp_path: Path, name: str) -> 
 @pytest.mark.parametrize("name", ["missing/a.gif", "missing/a.mp4", "missing/frames/"])
 def test_missing_folder_fails_before_rendering(tmp_path: Path, name: str) -> None:
     frames = Counter(moving_square(3))
-    with pytest.raises(RenderError, match="does not exist"):
+    with pytest.raises(OutputError, match="does not exist"):
         write_animation(frames, f"{tmp_path}/{name}")
     assert frames.taken == 0 and list(tmp_path.iterdir()) == []
 

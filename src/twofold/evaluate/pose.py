@@ -7,9 +7,9 @@ mean of its points, taken relative to the anchor's projection in its own view), 
 to the stroke's reference key (``polar`` blending; zero for ``linear``) and its de-rotated, centred
 shape. Posing at (yaw, pitch, time):
 
-1. time: the two layers around ``time`` are mixed linearly (angles the short way round);
-2. views: the interpolation weights of `twofold.evaluate.weights` blend centre offsets, rotations
-   (unwrapped around the heaviest corner) and de-rotated shapes;
+1. time: the two layers around ``time`` are mixed linearly;
+2. views: the interpolation weights of `twofold.evaluate.weights` blend centre offsets, rotations (as
+   unit vectors: the weighted circular mean) and de-rotated shapes;
 3. position: the shape is placed at the projection of the stroke's anchor (its group's, if grouped);
    anchor mode ``none`` keeps the blended 2D position;
 4. order: `twofold.evaluate.ordering.paint_order` on the anchors' depths;
@@ -36,11 +36,8 @@ from twofold.evaluate.ordering import paint_order
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
 from twofold.evaluate.weights import ViewWeights
 from twofold.frame import Drawable, Frame
+from twofold.io.jsonfile import check_model
 from twofold.model.core import Model, Stroke
-
-
-def _wrap_rad(a: NDArray[np.float64]) -> NDArray[np.float64]:
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
 
 
 #: a stroke whose anchor misses a key view's centre by more than this (pixels) gets a warning
@@ -97,7 +94,10 @@ class Evaluator:
     """A model compiled for posing. Build with `evaluator_for`; call `pose`."""
 
     def __init__(self, model: Model) -> None:
-        self.model = model
+        check_model(model)
+        # a weak reference, so that the cache in `evaluator_for` never keeps a model alive
+        self._model_ref = weakref.ref(model)
+        self.canvas = model.canvas
         strokes = model.strokes
         self.n_strokes = len(strokes)
         times = sorted({float(k.time) for s in strokes for k in s.keys}) or [0.0]
@@ -180,7 +180,8 @@ class Evaluator:
             d_l.append(derot.reshape(n_l, -1, 2))
         self._slot_base = np.array(slot_base, dtype=np.intp)
         self._cen = _as_complex(np.concatenate(cen_l, axis=1) if cen_l else np.zeros((n_l, 0, 2)))
-        self._theta = np.concatenate(th_l, axis=1) if th_l else np.zeros((n_l, 0))
+        theta_all = np.concatenate(th_l, axis=1) if th_l else np.zeros((n_l, 0))
+        self._spin = np.exp(1j * theta_all)  # each key's rotation as a unit complex number
         self._derot = _as_complex(np.concatenate(d_l, axis=1) if d_l else np.zeros((n_l, 0, 2)))
 
         # per output control point: its stroke, and where its slot rows start
@@ -220,7 +221,7 @@ class Evaluator:
                 raise ViewError(f"{name} must be a finite number, got {value!r}")
         if not -90.0 <= pitch <= 90.0:
             raise ViewError(f"pitch must lie in −90..90 degrees, got {pitch:g}")
-        canvas = self.model.canvas
+        canvas = self.canvas
         yaw_w = wrap_yaw_scalar(float(yaw))
         if self.n_strokes == 0:
             return Frame(canvas.width, canvas.height, canvas.background, (), yaw_w, pitch, roll, time)
@@ -247,19 +248,22 @@ class Evaluator:
         idx, w = self.weights.query(yaw, pitch)
         idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)  # (S, 3)
         slots = self._slot_base[:, None] + idx
-        th = self._theta[l0].take(slots)
+        spins = self._spin[l0].take(slots)
         cen = self._cen[l0].take(slots)
         if a:
-            th = th + a * _wrap_rad(self._theta[l1, slots] - th)
-            cen = cen + a * (self._cen[l1, slots] - cen)
-        heavy = np.take_along_axis(th, np.argmax(w, axis=1)[:, None], axis=1)
-        theta = (w * (heavy + _wrap_rad(th - heavy))).sum(axis=1)
+            spins = spins + a * (self._spin[l1].take(slots) - spins)
+            cen = cen + a * (self._cen[l1].take(slots) - cen)
+        # the blended rotation is the weighted circular mean of the corners' rotations: it needs no
+        # unwrapping, so it is continuous across every triangle edge and reproduces each key
+        z = (w * spins).sum(axis=1)
+        mag = np.abs(z)
+        spin = np.where(mag > 1e-12, z / np.where(mag > 1e-12, mag, 1.0), 1.0)
         anchor = self.anchors[l0]
         if a:
             anchor = anchor + a * (self.anchors[l1] - anchor)
         ra = anchor @ rotation_of_view(yaw, pitch).T  # (S, 3)
         base = (w * cen).sum(axis=1) + (ra[:, 0] + 1j * ra[:, 1]) * self.auto  # (S,) complex
-        coef = w * np.exp(1j * theta)[:, None]  # (S, 3): weight and rotation of each corner's shape
+        coef = w * spin[:, None]  # (S, 3): weight and rotation of each corner's shape
 
         # per output control point (M of them), corners along axis 0: gathers with take, which is
         # several times faster than fancy indexing on this hot path
@@ -283,7 +287,7 @@ def evaluator_for(model: Model) -> Evaluator:
     """The compiled evaluator of ``model``, built on first use and kept while the model lives."""
     key = id(model)
     ev = _CACHE.get(key)
-    if ev is None or ev.model is not model:
+    if ev is None or ev._model_ref() is not model:
         ev = Evaluator(model)
         _CACHE[key] = ev
         weakref.finalize(model, _CACHE.pop, key, None)

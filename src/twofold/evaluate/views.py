@@ -79,14 +79,6 @@ def pole_image_rotation_deg(pitch_deg: float, yaw_delta_deg: float) -> float:
     return yaw_delta_deg if pitch_deg > 0 else -yaw_delta_deg
 
 
-def same_view(a: tuple[float, float], b: tuple[float, float]) -> bool:
-    """Whether two (yaw, pitch) views are the same, yaw taken modulo 360 (and every yaw at a pole)."""
-    if abs(a[1] - b[1]) > VIEW_TOLERANCE_DEG:
-        return False
-    dy = abs(float(wrap_yaw(a[0] - b[0])))
-    return dy <= VIEW_TOLERANCE_DEG or abs(dy - 360.0) <= VIEW_TOLERANCE_DEG
-
-
 def view_key(yaw_deg: float, pitch_deg: float) -> tuple[float, float]:
     """A hashable, canonical form of a view: yaw wrapped to (−180, 180], both rounded to 1e-6 degree."""
     return (round(float(wrap_yaw(yaw_deg)), 6) + 0.0, round(float(pitch_deg), 6) + 0.0)

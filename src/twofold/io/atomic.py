@@ -8,7 +8,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError
 
 
 def check_output_folder(path: str | os.PathLike[str]) -> Path:
@@ -16,7 +16,7 @@ def check_output_folder(path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        raise RenderError(f"{target}: output folder {folder} does not exist")
+        raise OutputError(f"{target}: output folder {folder} does not exist")
     return target
 
 

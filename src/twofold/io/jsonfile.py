@@ -341,13 +341,54 @@ def loads(text: str, source: str = "<string>") -> Model:
     return model_from_document(doc)
 
 
+def _non_finite_problems(model: Model) -> list[Problem]:
+    out: list[Problem] = []
+    for name in ("width", "height"):
+        if not math.isfinite(getattr(model.canvas, name)):
+            out.append((f"/canvas/{name}", f"{getattr(model.canvas, name)!r} is not a finite number"))
+    for si, s in enumerate(model.strokes):
+        for name, value in (("width", s.style.stroke_width), ("opacity", s.style.opacity)):
+            if not math.isfinite(value):
+                out.append((f"/strokes/{si}/style/{name}", f"{value!r} is not a finite number"))
+        for ki, k in enumerate(s.keys):
+            for name, value in (("yaw", k.yaw_deg), ("pitch", k.pitch_deg), ("time", k.time)):
+                if not math.isfinite(value):
+                    out.append((f"/strokes/{si}/keys/{ki}/{name}", f"{value!r} is not a finite number"))
+            bad = np.argwhere(~np.isfinite(k.points))
+            if len(bad):
+                p, c = bad[0]
+                out.append((f"/strokes/{si}/keys/{ki}/points/{p}/{c}", f"{k.points[p, c]!r} is not a finite number"))
+    return out
+
+
+def model_problems(model: Model) -> list[Problem]:
+    """Every problem of a model built in code, by the same rules as a file, with JSON pointers."""
+    problems = _non_finite_problems(model)
+    if problems:
+        return problems
+    return check_document(json.loads(json.dumps(document_from_model(model))))
+
+
+def check_model(model: Model) -> None:
+    """Raise `ModelError` naming every problem of ``model``; return quietly when it is valid."""
+    problems = model_problems(model)
+    if problems:
+        # a model built in code has no file to look at: say which stroke each pointer is
+        named = []
+        for ptr, msg in problems:
+            parts = ptr.split("/")
+            if len(parts) > 2 and parts[1] == "strokes" and parts[2].isdigit() and int(parts[2]) < len(model.strokes):
+                msg = f"stroke {model.strokes[int(parts[2])].label!r}: {msg}"
+            named.append((ptr, msg))
+        raise ModelError(named, f"model {model.metadata.name!r}" if model.metadata.name else "model")
+
+
 def save(model: Model, path: str | os.PathLike[str]) -> None:
     """Write ``model`` to ``path`` atomically (a temporary file, then a rename)."""
-    doc = document_from_model(model)
-    problems = check_document(json.loads(json.dumps(doc)))
+    problems = model_problems(model)
     if problems:
         raise ModelError(problems, f"{path} (not written)")
-    write_text_atomic(path, dumps(doc))
+    write_text_atomic(path, dumps(document_from_model(model)))
 
 
 def validate(path: str | os.PathLike[str]) -> list[Problem]:

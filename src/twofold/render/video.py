@@ -19,7 +19,7 @@ from typing import Any, Literal, Protocol, Union
 import numpy as np
 from numpy.typing import NDArray
 
-from twofold.errors import RenderError
+from twofold.errors import OutputError, RenderError
 from twofold.frame import Frame
 from twofold.io.atomic import atomic_path, check_output_folder, write_bytes_atomic
 from twofold.render.color import paint_color
@@ -89,7 +89,7 @@ def _check_target(kind: AnimationKind, path: str | os.PathLike[str]) -> Path:
         return target
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
-        raise RenderError(f"{target}: output folder {parent} does not exist")
+        raise OutputError(f"{target}: output folder {parent} does not exist")
     return target
 
 

@@ -18,6 +18,10 @@ from numpy.typing import NDArray
 from twofold.evaluate.views import rotation
 
 
+#: anchor coordinates smaller than this (pixels) are exactly zero
+ANCHOR_SNAP_PX = 1e-9
+
+
 def normal_equations(views_deg: NDArray[np.float64], centres: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
     """M (3, 3) and b (3,) of the anchor's least-squares problem.
 
@@ -36,7 +40,11 @@ def solve_anchors(m: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.
     if len(m) == 0:
         return np.zeros((0, 3))
     pinv = np.linalg.pinv(m, rcond=1e-9, hermitian=True)
-    return np.einsum("sab,sb->sa", pinv, b)
+    a = np.einsum("sab,sb->sa", pinv, b)
+    # a stroke drawn on the symmetry plane must sit exactly on it: round-off of 1e-15 would otherwise
+    # decide depth ties between centred strokes
+    a[np.abs(a) < ANCHOR_SNAP_PX] = 0.0
+    return a
 
 
 def anchor_from_views(views_deg: NDArray[np.float64], centres: NDArray[np.float64]) -> NDArray[np.float64]:

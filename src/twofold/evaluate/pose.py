@@ -146,6 +146,7 @@ class Evaluator:
                 anchors[:, i] = shared
                 self.group_of[strokes[i].id] = g.id
         self.anchors = anchors
+        self._placed = anchors * self.auto[None, :, None]
 
         # per slot (stroke, view): centre offset, rotation, de-rotated shape, per layer
         polar = model.shape_blend == "polar"
@@ -257,12 +258,15 @@ class Evaluator:
         # unwrapping, so it is continuous across every triangle edge and reproduces each key
         z = (w * spins).sum(axis=1)
         mag = np.abs(z)
-        spin = np.where(mag > 1e-12, z / np.where(mag > 1e-12, mag, 1.0), 1.0)
+        spin = np.divide(z, mag, out=np.ones_like(z), where=mag > 1e-12)
+        r = rotation_of_view(yaw, pitch)
         anchor = self.anchors[l0]
+        placed = self._placed[l0]  # anchors of strokes placed by them; zero for anchor mode none
         if a:
             anchor = anchor + a * (self.anchors[l1] - anchor)
-        ra = anchor @ rotation_of_view(yaw, pitch).T  # (S, 3)
-        base = (w * cen).sum(axis=1) + (ra[:, 0] + 1j * ra[:, 1]) * self.auto  # (S,) complex
+            placed = placed + a * (self._placed[l1] - placed)
+        depth = anchor @ r[2]
+        base = (w * cen).sum(axis=1) + placed @ (r[0] + 1j * r[1])  # (S,) complex
         coef = w * spin[:, None]  # (S, 3): weight and rotation of each corner's shape
 
         # per output control point (M of them), corners along axis 0: gathers with take, which is
@@ -277,7 +281,7 @@ class Evaluator:
         if roll:
             out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
         out += self._half
-        return out.view(np.float64).reshape(-1, 2), ra[:, 2]
+        return out.view(np.float64).reshape(-1, 2), depth
 
 
 _CACHE: dict[int, Evaluator] = {}

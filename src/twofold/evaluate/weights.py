@@ -117,6 +117,7 @@ class ViewWeights:
             for ci, lst in enumerate(cell):
                 grid[j, ci, : len(lst)] = lst
         self._grid = grid
+        self._row_starts = np.arange(grid.shape[0]) * k_max
         self._edge_a = np.concatenate(edge_a) if edge_a else np.zeros((0, 2))
         self._edge_d = np.concatenate(edge_d) if edge_d else np.zeros((0, 2))
         self._edge_keys = np.concatenate(edge_keys) if edge_keys else np.zeros((0, 2), np.intp)
@@ -148,10 +149,11 @@ class ViewWeights:
         cand = self._grid[:, iy * _NX + ix, :]  # (S, K); padding points at a triangle nothing is inside
         lam = self._tri_affine.take(cand, axis=0) @ np.array([x, y, 1.0])  # (S, K, 3) barycentrics
         inside = lam.min(axis=-1) >= -_EPS
-        first = np.argmax(inside, axis=1)[:, None]
-        found = np.take_along_axis(inside, first, axis=1)[:, 0]
-        idx = self._tri_keys.take(np.take_along_axis(cand, first, axis=1)[:, 0], axis=0)
-        w = np.take_along_axis(lam, first[:, :, None], axis=1)[:, 0]
+        # the first candidate that contains the view, per set, as a flat index (take is the fast gather)
+        first = np.argmax(inside, axis=1) + self._row_starts
+        found = inside.take(first)
+        idx = self._tri_keys.take(cand.take(first), axis=0)
+        w = lam.reshape(-1, 3).take(first, axis=0)
         if not found.all():
             miss = np.flatnonzero(~found)
             e_idx, e_w = self._nearest_edges(x, y, miss)

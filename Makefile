@@ -1,0 +1,44 @@
+# twofold: `make demo` renders the bundled sample, `make test` runs the tests, `make bench` the benchmarks.
+# Each target creates the virtual environment .venv on first use (Python 3.11+ needed, no root).
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+
+.PHONY: demo test bench lint readme-images clean
+
+$(BIN)/python:
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "twofold needs Python 3.11 or newer; set PYTHON=python3.11")'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $@
+
+$(VENV)/.installed-test: $(VENV)/.installed
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	@touch $@
+
+demo: $(VENV)/.installed
+	$(BIN)/twofold demo
+
+test: $(VENV)/.installed-test
+	$(BIN)/python -m pytest
+
+bench: $(VENV)/.installed
+	$(BIN)/python benchmarks/run.py
+
+# the pictures in README.md, made by the tool itself from the bundled sample
+readme-images: $(VENV)/.installed
+	mkdir -p build
+	$(BIN)/twofold demo -o build/readme --size 384
+	mkdir -p docs/images
+	cp build/readme/head-views.png docs/images/head-views.png
+	$(BIN)/twofold turntable head -o docs/images/head-turntable.gif --frames 36 --pitch 10 --size 256 --no-progress
+
+lint: $(VENV)/.installed-test
+	$(BIN)/python -m mypy src/twofold
+
+clean:
+	rm -rf $(VENV) twofold-demo build .pytest_cache .hypothesis .mypy_cache

@@ -40,8 +40,11 @@ from twofold.io.jsonfile import check_model
 from twofold.model.core import Model, Stroke
 
 
-#: a stroke whose anchor misses a key view's centre by more than this (pixels) gets a warning
+#: a stroke whose anchor misses a key view's centre by more than this many pixels, and by more than
+#: `ANCHOR_DISAGREEMENT_SIZE` of its own size, gets a warning: the centre of a big silhouette moves
+#: between views as its outline changes, a small part's should not
 ANCHOR_DISAGREEMENT_PX = 20.0
+ANCHOR_DISAGREEMENT_SIZE = 0.3
 
 
 def _as_complex(xy: NDArray[np.float64]) -> NDArray[np.complex128]:
@@ -211,7 +214,9 @@ class Evaluator:
             r = rotation(views[:, 0], views[:, 1])[:, :2, :]
             centres = k.points[0][k.line_views].mean(axis=1)
             miss = np.linalg.norm(np.einsum("kab,b->ka", r, anchors[i]) - centres, axis=1).max()
-            if miss > ANCHOR_DISAGREEMENT_PX:
+            q = k.points[0] - k.points[0].mean(axis=1, keepdims=True)
+            size = float(np.sqrt((q**2).sum(axis=2).mean()))  # RMS radius over all views
+            if miss > max(ANCHOR_DISAGREEMENT_PX, ANCHOR_DISAGREEMENT_SIZE * size):
                 self.warnings.append(f"stroke {label!r}: its key views disagree about its position by up to "
                                      f"{miss:.0f} px; redraw one of them, or use anchor mode none")
 

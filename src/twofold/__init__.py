@@ -4,7 +4,19 @@ import os
 
 from twofold.errors import FileFormatError, ModelError, OutputError, RenderError, TwofoldError, ViewError
 from twofold.frame import Drawable, Frame
-from twofold.model import Canvas, DeriveSwitches, Group, KeyDrawing, Metadata, Model, Stroke, Style
+from twofold.model import (
+    Canvas,
+    DeriveSwitches,
+    Group,
+    KeyDrawing,
+    Metadata,
+    Model,
+    OverlapConstraint,
+    Region,
+    Stroke,
+    Style,
+    VisibilityRule,
+)
 
 __version__ = "0.1.0"
 
@@ -25,5 +37,5 @@ def save(model: Model, path: str | os.PathLike[str]) -> None:
 
 __all__ = [
     "Canvas", "DeriveSwitches", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
-    "Model", "ModelError", "OutputError", "RenderError", "Stroke", "Style", "TwofoldError", "ViewError", "load", "save",
+    "Model", "ModelError", "OutputError", "OverlapConstraint", "Region", "RenderError", "Stroke", "Style", "TwofoldError", "ViewError", "VisibilityRule", "load", "save",
 ]

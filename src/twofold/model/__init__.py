@@ -3,6 +3,7 @@
 from twofold.model.core import (
     ANCHOR_MODES,
     CURVE_KINDS,
+    DEFAULT_HYSTERESIS_PX,
     SHAPE_BLENDS,
     Canvas,
     DeriveSwitches,
@@ -10,11 +11,15 @@ from twofold.model.core import (
     KeyDrawing,
     Metadata,
     Model,
+    OverlapConstraint,
+    Region,
     Stroke,
     Style,
+    VisibilityRule,
 )
 
 __all__ = [
     "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "Group", "KeyDrawing",
-    "Metadata", "Model", "Stroke", "Style",
+    "Metadata", "Model", "OverlapConstraint", "Region", "Stroke", "Style", "VisibilityRule",
+    "DEFAULT_HYSTERESIS_PX",
 ]

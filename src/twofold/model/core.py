@@ -16,6 +16,9 @@ CurveKind = Literal["bezier", "spline"]
 AnchorMode = Literal["auto", "none"]
 ShapeBlend = Literal["polar", "linear"]
 
+#: see `Model.depth_hysteresis_px`
+DEFAULT_HYSTERESIS_PX = 2.0
+
 CURVE_KINDS: tuple[str, ...] = ("bezier", "spline")
 ANCHOR_MODES: tuple[str, ...] = ("auto", "none")
 SHAPE_BLENDS: tuple[str, ...] = ("polar", "linear")
@@ -93,6 +96,51 @@ class KeyDrawing:
     __hash__ = None  # type: ignore[assignment]
 
 
+@dataclass(frozen=True, eq=False)
+class Region:
+    """A polygon in the view space (yaw°, pitch°): the views where a rule holds.
+
+    points : (K, 2) float, K ≥ 3
+        Vertices (yaw°, pitch°). Yaw may run past ±180 so that a region can cross the seam (a polygon
+        from yaw 170 to 190 covers 170..180 and −180..−170). A view is inside when it, or the same
+        view at yaw ± 360, is inside the polygon (even–odd rule; the boundary counts as inside).
+    """
+
+    points: NDArray[np.float64]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "points", _frozen_array(self.points, np.float64, 2))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Region):
+            return NotImplemented
+        return self.points.shape == other.points.shape and bool(np.array_equal(self.points, other.points))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class VisibilityRule:
+    """Inside ``region`` the stroke is shown (``visible``) or hidden; later rules override earlier ones."""
+
+    visible: bool
+    region: Region
+
+
+@dataclass(frozen=True)
+class OverlapConstraint:
+    """Inside ``region``, stroke ``above`` is painted above stroke ``below`` (Rivers §4.2).
+
+    Constraints are kept in the order they were added: where active constraints form a cycle, the most
+    recently added one of the cycle is dropped.
+    """
+
+    above: str
+    below: str
+    region: Region
+    id: str | None = None
+
+
 @dataclass(frozen=True)
 class Stroke:
     """One stroke of the cartoon: its style, its curve and its key drawings."""
@@ -105,9 +153,19 @@ class Stroke:
     curve: CurveKind = "spline"
     anchor: AnchorMode = "auto"
     derive: DeriveSwitches = field(default_factory=DeriveSwitches)
+    #: Boolean expression over stroke ids or names (Rivers §4.4): what this stroke draws instead of itself
+    boolean: str | None = None
+    #: the id of a stroke this one is always painted immediately above (a pupil on its eye)
+    same_depth_as: str | None = None
+    #: the id of a stroke this one mirrors in the model's vertical plane; then ``keys`` is empty
+    mirror_of: str | None = None
+    #: shown by default; ``visibility`` rules override this inside their regions, later ones winning
+    visible: bool = True
+    visibility: tuple[VisibilityRule, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "keys", tuple(self.keys))
+        object.__setattr__(self, "visibility", tuple(self.visibility))
 
     @property
     def label(self) -> str:
@@ -157,10 +215,14 @@ class Model:
     canvas: Canvas = field(default_factory=Canvas)
     metadata: Metadata = field(default_factory=Metadata)
     shape_blend: ShapeBlend = "polar"
+    constraints: tuple[OverlapConstraint, ...] = ()
+    #: depth band (pixels) inside which a turntable or editor keeps the previous paint order
+    depth_hysteresis_px: float = DEFAULT_HYSTERESIS_PX
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))
         object.__setattr__(self, "groups", tuple(self.groups))
+        object.__setattr__(self, "constraints", tuple(self.constraints))
 
     def stroke(self, stroke_id: str) -> Stroke:
         for s in self.strokes:

@@ -36,6 +36,17 @@ class Drawable:
     style: Style
     depth: float
     name: str | None = None
+    #: where further subpaths start in ``points`` (a Boolean stroke's result may have several rings)
+    subpaths: tuple[int, ...] = ()
+    #: "nonzero", or "evenodd" for results of Boolean expressions, whose holes are rings
+    fill_rule: str = "nonzero"
+
+    def parts(self) -> list[NDArray[np.float64]]:
+        """The control polygons of each subpath, each in the layout above."""
+        if not self.subpaths:
+            return [self.points]
+        cuts = [0, *self.subpaths, len(self.points)]
+        return [self.points[a:b] for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
 
 
 class Frame:

@@ -21,7 +21,13 @@ def turntable_yaws(frames: int) -> list[float]:
 
 def turntable(model: Model, frames: int = 72, pitch: float = 10.0, time: float = 0.0,
               roll: float = 0.0) -> Iterator[Frame]:
-    """The frames of one full turn at ``pitch``°, posed lazily one by one."""
+    """The frames of one full turn at ``pitch``°, posed lazily one by one.
+
+    Each frame is posed with the previous one, so strokes at nearly equal depths keep their order
+    (the model's depth hysteresis) instead of flickering.
+    """
     ev = evaluator_for(model)
+    previous: Frame | None = None
     for yaw in turntable_yaws(frames):
-        yield ev.pose(yaw, pitch, roll, time)
+        previous = ev.pose(yaw, pitch, roll, time, previous=previous)
+        yield previous

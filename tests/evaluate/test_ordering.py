@@ -17,9 +17,10 @@ def test_ties_keep_the_model_order() -> None:
     assert depth_order(np.array([1.0, 0.0, 1.0, 0.0, 1.0])).tolist() == [1, 3, 0, 2, 4]
 
 
-def test_paint_order_is_the_depth_order_for_now() -> None:
+def test_without_rules_the_paint_order_is_the_depth_order() -> None:
     d = np.array([3.0, 1.0, 2.0])
-    assert paint_order(d, 30.0, -10.0).tolist() == depth_order(d).tolist() == [1, 2, 0]
+    order, warnings = paint_order(d, 30.0, -10.0)
+    assert order == depth_order(d).tolist() == [1, 2, 0] and warnings == []
 
 
 @settings(max_examples=50, deadline=None)

@@ -468,8 +468,10 @@ def test_save_refuses_a_non_finite_point_with_a_model_error(tmp_path: Path) -> N
 def test_documents_write_every_field(small_model: Model) -> None:
     doc = document_from_model(small_model)
     a = doc["strokes"][0]
-    assert set(a) == {"id", "name", "closed", "curve", "anchor", "style", "derive", "keys"}
+    assert set(a) == {"id", "name", "closed", "curve", "anchor", "style", "derive", "visible", "keys"}
     assert doc["interpolation"] == {"shape": "linear"}
+    assert doc["ordering"] == {"hysteresis": small_model.depth_hysteresis_px}
+    assert doc["constraints"] == []
     assert check_document(doc) == []
 
 

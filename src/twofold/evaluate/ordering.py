@@ -1,16 +1,32 @@
-"""Depth order: the order strokes are painted in a view, back to front.
+"""Paint order: the order strokes are painted in a view, back to front, and which are shown.
 
-Strokes are sorted by their anchor's depth (far first); ties keep the model's stroke order, so the
-result is deterministic. Depths are compared to `DEPTH_TIE_PX`: closer than that is a tie, so that
-round-off never decides between strokes at one depth. This is the one place where paint order is decided: overlap and visibility
-constraints and Boolean strokes plug in here (`paint_order` takes the view, so region tests can too).
+1. Depth: strokes are sorted by their anchor's depth (far first); ties keep the model's stroke order.
+   Depths are compared to `DEPTH_TIE_PX`, so round-off never decides between strokes at one depth.
+2. Hysteresis: given the previous frame's order (a turntable, an editor session), two strokes whose
+   depths differ by no more than the model's band keep their previous relative order, so that turning
+   slowly never flickers. Outside the band the depth decides.
+3. Overlap constraints (Rivers §4.2): each constraint active in the view (its region contains the view)
+   puts one stroke above another. The order satisfies every active constraint and is otherwise the depth
+   order: a topological order that takes, at each step, the farthest stroke whose constraints allow it.
+   Where active constraints form a cycle, the most recently added constraint of the cycle is dropped,
+   with a warning naming it.
+4. "Same depth as": a stroke glued to another is painted immediately above it (after it, and after the
+   strokes glued to it before in the model's order).
+5. Visibility (Rivers §4.3): a stroke is shown by default (or hidden, if so declared); each visibility
+   rule whose region contains the view sets it shown or hidden, later rules winning.
 """
 
 from __future__ import annotations
 
+import heapq
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
 import numpy as np
 from numpy.typing import NDArray
 
+from twofold.evaluate.graphs import find_cycle
+from twofold.evaluate.regions import RegionSet
 
 #: depths are rounded to this many pixels before sorting
 DEPTH_TIE_PX = 1e-6
@@ -21,11 +37,127 @@ def depth_order(depth: NDArray[np.float64]) -> NDArray[np.intp]:
     return np.argsort(np.round(depth / DEPTH_TIE_PX), kind="stable")
 
 
-def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float) -> NDArray[np.intp]:
-    """The paint order of strokes in the view (yaw°, pitch°), given their depths (S,).
+def hysteresis_order(depth: NDArray[np.float64], previous: Sequence[int], band: float) -> list[int]:
+    """Depth order that keeps ``previous`` order between strokes less than ``band`` apart in depth.
 
-    Today this is the depth order; overlap constraints (a topological order with depth as priority)
-    and visibility regions will refine it here.
+    An insertion sort of the previous order: a stroke moves behind the ones before it only while they
+    are nearer than it by more than the band. Strokes missing from ``previous`` join in depth order.
     """
-    del yaw_deg, pitch_deg  # used once region constraints exist
-    return depth_order(depth)
+    seen = set(previous)
+    start = [i for i in previous if 0 <= i < len(depth)]
+    start += [int(i) for i in depth_order(depth) if int(i) not in seen]
+    out: list[int] = []
+    for i in start:
+        j = len(out)
+        while j > 0 and depth[out[j - 1]] > depth[i] + band:
+            j -= 1
+        out.insert(j, i)
+    return out
+
+
+@dataclass(frozen=True)
+class OrderRules:
+    """The ordering rules of one model, compiled: constraints, glue, visibility, hysteresis."""
+
+    n_strokes: int
+    above: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))
+    below: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))
+    constraint_names: tuple[str, ...] = ()
+    glued_to: tuple[int, ...] = ()  # per stroke: the stroke it is glued above, or −1
+    default_visible: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, bool))
+    #: per visibility rule, in order: (stroke index, visible)
+    visibility: tuple[tuple[int, bool], ...] = ()
+    regions: RegionSet = field(default_factory=lambda: RegionSet([]))  # constraints' regions, then rules'
+    hysteresis_px: float = 0.0
+
+    @property
+    def trivial(self) -> bool:
+        """No constraint, glue or visibility rule: the depth order is the whole story."""
+        return (len(self.above) == 0 and not self.visibility and all(g < 0 for g in self.glued_to)
+                and bool(self.default_visible.all()))
+
+
+def _break_cycles(edges: list[tuple[int, int, int]], names: Sequence[str]) -> tuple[list[tuple[int, int, int]], list[str]]:
+    """Drop, from each cycle among (below, above, constraint) edges, its most recent constraint."""
+    warnings: list[str] = []
+    edges = list(edges)
+    while True:
+        graph: dict[int, list[tuple[int, int]]] = {}
+        for lo, hi, c in edges:
+            graph.setdefault(lo, []).append((hi, c))
+        cycle = find_cycle(graph)
+        if cycle is None:
+            return edges, warnings
+        worst = max(cycle)
+        warnings.append(f"overlap constraints form a cycle here; dropped the most recent of them, {names[worst]}")
+        edges = [e for e in edges if e[2] != worst]
+
+
+def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, rules: OrderRules | None = None,
+                previous: Sequence[int] | None = None) -> tuple[list[int], list[str]]:
+    """The shown strokes of a view, back to front, and the warnings of this view.
+
+    depth : (S,) the anchors' depths in the view; ``previous``: the previous frame's order, if any.
+    """
+    band = rules.hysteresis_px if rules is not None else 0.0
+    if previous is not None and band > 0:
+        order = hysteresis_order(depth, previous, band)
+    else:
+        order = depth_order(depth).tolist()
+    if rules is None or rules.trivial:
+        return order, []
+    warnings: list[str] = []
+    n_c = len(rules.above)
+    active_regions = rules.regions.contains(yaw_deg, pitch_deg)
+    active = np.flatnonzero(active_regions[:n_c])
+    if len(active):
+        edges, warnings = _break_cycles(
+            [(int(rules.below[c]), int(rules.above[c]), int(c)) for c in active], rules.constraint_names)
+        order = _constrained(order, edges)
+    if any(g >= 0 for g in rules.glued_to):
+        order = _glue(order, rules.glued_to)
+    visible = rules.default_visible.copy()
+    for (stroke, shown), inside in zip(rules.visibility, active_regions[n_c:], strict=True):
+        if inside:
+            visible[stroke] = shown
+    return [i for i in order if visible[i]], warnings
+
+
+def _constrained(order: list[int], edges: list[tuple[int, int, int]]) -> list[int]:
+    """A topological order of ``edges`` (below before above) that follows ``order`` where it can."""
+    rank = {s: r for r, s in enumerate(order)}
+    succ: dict[int, list[int]] = {}
+    indegree = dict.fromkeys(order, 0)
+    for lo, hi, _ in edges:
+        succ.setdefault(lo, []).append(hi)
+        indegree[hi] += 1
+    heap = [(rank[s], s) for s in order if indegree[s] == 0]
+    heapq.heapify(heap)
+    out: list[int] = []
+    while heap:
+        _, s = heapq.heappop(heap)
+        out.append(s)
+        for t in succ.get(s, []):
+            indegree[t] -= 1
+            if indegree[t] == 0:
+                heapq.heappush(heap, (rank[t], t))
+    return out
+
+
+def _glue(order: list[int], glued_to: Sequence[int]) -> list[int]:
+    """``order`` with every glued stroke moved to just above its base (bases first, model order)."""
+    children: dict[int, list[int]] = {}
+    for s, base in enumerate(glued_to):
+        if base >= 0:
+            children.setdefault(base, []).append(s)
+    out: list[int] = []
+
+    def emit(s: int) -> None:
+        out.append(s)
+        for c in children.get(s, []):
+            emit(c)
+
+    for s in order:
+        if glued_to[s] < 0:
+            emit(s)
+    return out

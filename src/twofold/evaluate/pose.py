@@ -21,6 +21,7 @@ Nothing here mutates the model; the compiled arrays are cached per model object 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import weakref
 from collections import defaultdict
@@ -32,13 +33,19 @@ from twofold.errors import ViewError
 from twofold.evaluate.anchors import normal_equations, solve_anchors
 from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys
-from twofold.evaluate.ordering import paint_order
+from twofold.evaluate.boolean import BooleanPlan, rings_of, rings_to_bezier
+from twofold.evaluate.ordering import OrderRules, paint_order
+from twofold.evaluate.regions import RegionSet
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
 from twofold.evaluate.weights import ViewWeights
 from twofold.frame import Drawable, Frame
 from twofold.io.jsonfile import check_model
-from twofold.model.core import Model, Stroke
+from twofold.io.resample import flatten_bezier
+from twofold.model.core import KeyDrawing, Model, Stroke
 
+
+#: points per cubic segment of an operand's outline in a Boolean operation
+BOOLEAN_SAMPLES_PER_SEGMENT = 8
 
 #: a stroke whose anchor misses a key view's centre by more than this many pixels, and by more than
 #: `ANCHOR_DISAGREEMENT_SIZE` of its own size, gets a warning: the centre of a big silhouette moves
@@ -101,7 +108,7 @@ class Evaluator:
         # a weak reference, so that the cache in `evaluator_for` never keeps a model alive
         self._model_ref = weakref.ref(model)
         self.canvas = model.canvas
-        strokes = model.strokes
+        strokes = _with_mirrors(model.strokes)
         self.n_strokes = len(strokes)
         times = sorted({float(k.time) for s in strokes for k in s.keys}) or [0.0]
         self.layers = np.array(times)
@@ -197,6 +204,14 @@ class Evaluator:
         self._n_out = n_out
         self._out_off = out_off.tolist()
         self._meta = [(s.id, s.closed, s.style, s.name) for s in strokes]
+        self._index = {s.id: i for i, s in enumerate(strokes)}
+        self.rules = _order_rules(model, strokes, self._index)
+        by_name: dict[str, list[int]] = {}
+        for i, s in enumerate(strokes):
+            if s.name is not None:
+                by_name.setdefault(s.name, []).append(i)
+        self.booleans = BooleanPlan.build({i: s.boolean for i, s in enumerate(strokes) if s.boolean},
+                                          self._index, by_name)
         self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)
 
     def _check_anchors(self, sk: list[StrokeKeys], anchors: NDArray[np.float64]) -> None:
@@ -220,8 +235,13 @@ class Evaluator:
                 self.warnings.append(f"stroke {label!r}: its key views disagree about its position by up to "
                                      f"{miss:.0f} px; redraw one of them, or use anchor mode none")
 
-    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0) -> Frame:
-        """The model seen from (yaw°, pitch°), image rolled by ``roll``°, at ``time``."""
+    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0,
+             previous: Frame | None = None) -> Frame:
+        """The model seen from (yaw°, pitch°), image rolled by ``roll``°, at ``time``.
+
+        ``previous``: the frame shown just before (a turntable's last frame, an editor's last view); strokes
+        whose depths are within the model's hysteresis band then keep its order.
+        """
         for name, value in (("yaw", yaw), ("pitch", pitch), ("roll", roll), ("time", time)):
             if not math.isfinite(value):
                 raise ViewError(f"{name} must be a finite number, got {value!r}")
@@ -232,18 +252,28 @@ class Evaluator:
         if self.n_strokes == 0:
             return Frame(canvas.width, canvas.height, canvas.background, (), yaw_w, pitch, roll, time)
         points, depth = self.pose_arrays(yaw_w, pitch, roll, time)
-        order = paint_order(depth, yaw_w, pitch)
-        meta, off = self._meta, self._out_off
+        before = None
+        if previous is not None:
+            before = [self._index[sid] for sid in previous.order if sid in self._index]
+        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before)
+        meta, off, booleans = self._meta, self._out_off, self.booleans
 
         def build() -> tuple[Drawable, ...]:
+            results = booleans.results(lambda i: _outline(points[off[i]:off[i + 1]], meta[i][1])) \
+                if booleans.trees else {}
             out = []
             for i in order:
                 sid, closed, style, name = meta[i]
+                if i in results:
+                    ring_points, starts = rings_to_bezier(rings_of(results[i]))
+                    if len(ring_points):
+                        out.append(Drawable(sid, ring_points, True, style, float(depth[i]), name, starts, "evenodd"))
+                    continue
                 out.append(Drawable(sid, points[off[i]:off[i + 1]], closed, style, float(depth[i]), name))
             return tuple(out)
 
         return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
-                     _lazy=build)
+                     tuple(warnings), _lazy=build)
 
     def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
         """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,).
@@ -287,6 +317,49 @@ class Evaluator:
             out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
         out += self._half
         return out.view(np.float64).reshape(-1, 2), depth
+
+
+def _outline(bezier: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """A posed stroke's outline as a closed polygon, for Boolean operations."""
+    return flatten_bezier(bezier, closed, BOOLEAN_SAMPLES_PER_SEGMENT)
+
+
+def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
+    """Strokes with each mirror partner given its source's keys mirrored in the plane x = 0.
+
+    A key at (yaw, pitch) becomes one at (−yaw, pitch) with image x negated, so the partner's anchor is
+    its source's mirrored. Curve kind, closedness and derived-view switches are the source's.
+    """
+    by_id = {s.id: s for s in strokes}
+    out = []
+    for s in strokes:
+        if s.mirror_of is None:
+            out.append(s)
+            continue
+        src = by_id[s.mirror_of]
+        keys = tuple(KeyDrawing(float(wrap_yaw_scalar(-k.yaw_deg)), k.pitch_deg, k.points * np.array([-1.0, 1.0]),
+                                k.time, k.sharp) for k in src.keys)
+        out.append(dataclasses.replace(s, keys=keys, closed=src.closed, curve=src.curve, derive=src.derive))
+    return tuple(out)
+
+
+def _order_rules(model: Model, strokes: tuple[Stroke, ...], index: dict[str, int]) -> OrderRules:
+    constraints = model.constraints
+    names = tuple(f"constraint {ci} ({c.id + ': ' if c.id else ''}{c.above!r} above {c.below!r})"
+                  for ci, c in enumerate(constraints))
+    rules = [(i, r) for i, s in enumerate(strokes) for r in s.visibility]
+    regions = RegionSet([c.region.points for c in constraints] + [r.region.points for _, r in rules])
+    return OrderRules(
+        n_strokes=len(strokes),
+        above=np.array([index[c.above] for c in constraints], dtype=np.intp),
+        below=np.array([index[c.below] for c in constraints], dtype=np.intp),
+        constraint_names=names,
+        glued_to=tuple(index[s.same_depth_as] if s.same_depth_as else -1 for s in strokes),
+        default_visible=np.array([s.visible for s in strokes], dtype=bool),
+        visibility=tuple((i, r.visible) for i, r in rules),
+        regions=regions,
+        hysteresis_px=model.depth_hysteresis_px,
+    )
 
 
 _CACHE: dict[int, Evaluator] = {}

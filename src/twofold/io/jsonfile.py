@@ -21,17 +21,22 @@ import numpy as np
 
 from twofold.errors import FileFormatError, ModelError
 from twofold.evaluate.curves import bezier_point_count_ok, min_spline_points
+from twofold.evaluate.graphs import find_cycle
 from twofold.evaluate.views import view_key
 from twofold.io.atomic import write_text_atomic
 from twofold.model.core import (
+    DEFAULT_HYSTERESIS_PX,
     Canvas,
     DeriveSwitches,
     Group,
     KeyDrawing,
     Metadata,
     Model,
+    OverlapConstraint,
+    Region,
     Stroke,
     Style,
+    VisibilityRule,
 )
 
 FORMAT = "twofold"
@@ -172,7 +177,15 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
         else:
             seen_ids[sid] = si
         curve, closed = s.get("curve", "spline"), s.get("closed", True)
-        keys = s["keys"]
+        keys = s.get("keys", [])
+        if "mirror_of" in s:
+            if keys:
+                out.append((f"/strokes/{si}/keys", "a mirror partner has no keys of its own: they are its "
+                                                    f"source's, mirrored (mirror_of {s['mirror_of']!r})"))
+            continue
+        if not keys:
+            out.append((f"/strokes/{si}", "missing required field 'keys' (only a mirror partner has none)"))
+            continue
         n0 = len(keys[0]["points"])
         slots: dict[tuple[float, float, float], int] = {}
         for ki, k in enumerate(keys):
@@ -192,6 +205,7 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                                    f"{slot[2]:g}: key {slots[slot]} is there already"))
             else:
                 slots[slot] = ki
+    out += _reference_problems(doc, seen_ids)
     group_ids: dict[str, int] = {}
     member_of: dict[str, str] = {}
     for gi, g in enumerate(doc.get("groups", [])):
@@ -206,6 +220,58 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                 out.append((where, f"stroke {m!r} is already in group {member_of[m]!r}"))
             else:
                 member_of[m] = g["id"]
+    return out
+
+
+def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Problem]:
+    """Names and ids that strokes and constraints refer to: they exist, and form no cycles."""
+    from twofold.evaluate.boolean import BooleanSyntaxError, names, parse_expression, resolve_name
+
+    out: list[Problem] = []
+    strokes = doc.get("strokes", [])
+    by_name: dict[str, list[int]] = {}
+    for si, s in enumerate(strokes):
+        if "name" in s:
+            by_name.setdefault(s["name"], []).append(si)
+    uses: dict[int, list[int]] = {}
+    glued: dict[int, list[int]] = {}
+    for si, s in enumerate(strokes):
+        where = f"/strokes/{si}"
+        if "boolean" in s:
+            try:
+                tree = parse_expression(s["boolean"])
+            except BooleanSyntaxError as e:
+                out.append((f"{where}/boolean", f"column {e.column}: {e.detail}"))
+            else:
+                for n in names(tree):
+                    hit = resolve_name(n.name, ids, by_name)
+                    if isinstance(hit, str):
+                        out.append((f"{where}/boolean", f"column {n.column}: {hit}"))
+                    elif hit != si:
+                        uses.setdefault(si, []).append(hit)
+        for field_name, what in (("same_depth_as", "same_depth_as"), ("mirror_of", "mirror_of")):
+            if field_name in s:
+                target = s[field_name]
+                if target not in ids:
+                    out.append((f"{where}/{field_name}", f"no stroke has the id {target!r}"))
+                elif ids[target] == si:
+                    out.append((f"{where}/{field_name}", f"a stroke cannot be its own {what}"))
+                elif field_name == "same_depth_as":
+                    glued.setdefault(si, []).append(ids[target])
+                elif "mirror_of" in strokes[ids[target]]:
+                    out.append((f"{where}/mirror_of", f"{target!r} is itself a mirror partner; mirror its source"))
+    for graph, field_name, what in ((uses, "boolean", "Boolean expressions"), (glued, "same_depth_as", "same_depth_as")):
+        # edges labelled by their source stroke, so the cycle comes back as the strokes along it
+        loop = find_cycle({v: [(w, v) for w in ws] for v, ws in graph.items()})
+        if loop:
+            chain = " -> ".join(repr(strokes[i]["id"]) for i in [*loop, loop[0]])
+            out.append((f"/strokes/{loop[0]}/{field_name}", f"{what} form a cycle: {chain}"))
+    for ci, c in enumerate(doc.get("constraints", [])):
+        for end in ("above", "below"):
+            if c[end] not in ids:
+                out.append((f"/constraints/{ci}/{end}", f"no stroke has the id {c[end]!r}"))
+        if c["above"] == c["below"]:
+            out.append((f"/constraints/{ci}", f"a stroke cannot be above itself ({c['above']!r})"))
     return out
 
 
@@ -240,23 +306,34 @@ def model_from_document(doc: dict[str, Any]) -> Model:
         keys = tuple(
             KeyDrawing(float(k["yaw"]), float(k["pitch"]), np.array(k["points"], dtype=float),
                        float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None)
-            for k in s["keys"]
+            for k in s.get("keys", [])
         )
+        rules = tuple(VisibilityRule(bool(r["visible"]), Region(np.array(r["region"], dtype=float)))
+                      for r in s.get("visibility", []))
         strokes.append(Stroke(id=s["id"], keys=keys, name=s.get("name"), style=style,
                               closed=s.get("closed", True), curve=s.get("curve", "spline"),
-                              anchor=s.get("anchor", "auto"), derive=derive))
+                              anchor=s.get("anchor", "auto"), derive=derive, boolean=s.get("boolean"),
+                              same_depth_as=s.get("same_depth_as"), mirror_of=s.get("mirror_of"),
+                              visible=s.get("visible", True), visibility=rules))
     groups = tuple(Group(g["id"], tuple(g["strokes"]), g.get("name")) for g in doc.get("groups", []))
     c = doc.get("canvas", {})
     canvas = Canvas(float(c.get("width", 512.0)), float(c.get("height", 512.0)), c.get("background", "#ffffff"))
     md = doc.get("metadata", {})
     metadata = Metadata(md.get("name"), md.get("author"), md.get("license"), md.get("description"))
     blend = doc.get("interpolation", {}).get("shape", "polar")
-    return Model(tuple(strokes), groups, canvas, metadata, blend)
+    constraints = tuple(OverlapConstraint(c["above"], c["below"], Region(np.array(c["region"], dtype=float)),
+                                          c.get("id")) for c in doc.get("constraints", []))
+    hysteresis = float(doc.get("ordering", {}).get("hysteresis", DEFAULT_HYSTERESIS_PX))
+    return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis)
 
 
 def _num(v: float) -> float | int:
     f = float(v)
     return int(f) if f.is_integer() and abs(f) < 2**53 else f
+
+
+def _region(region: Region) -> list[list[float | int]]:
+    return [[_num(y), _num(p)] for y, p in region.points]
 
 
 def document_from_model(model: Model) -> dict[str, Any]:
@@ -275,6 +352,12 @@ def document_from_model(model: Model) -> dict[str, Any]:
                       "opacity": _num(s.style.opacity)},
             "derive": {"reverse": s.derive.reverse, "poles": s.derive.poles, "symmetric": s.derive.symmetric},
         })
+        for field_name in ("boolean", "same_depth_as", "mirror_of"):
+            if getattr(s, field_name) is not None:
+                entry[field_name] = getattr(s, field_name)
+        entry["visible"] = s.visible
+        if s.visibility:
+            entry["visibility"] = [{"visible": r.visible, "region": _region(r.region)} for r in s.visibility]
         keys = []
         for k in s.keys:
             kd: dict[str, Any] = {"yaw": _num(k.yaw_deg), "pitch": _num(k.pitch_deg), "time": _num(k.time),
@@ -282,7 +365,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
             if k.sharp is not None and k.sharp.any():
                 kd["sharp"] = [bool(b) for b in k.sharp]
             keys.append(kd)
-        entry["keys"] = keys
+        if keys or s.mirror_of is None:
+            entry["keys"] = keys
         strokes.append(entry)
     groups = []
     for g in model.groups:
@@ -296,7 +380,13 @@ def document_from_model(model: Model) -> dict[str, Any]:
         "canvas": {"width": _num(model.canvas.width), "height": _num(model.canvas.height),
                    "background": model.canvas.background},
         "interpolation": {"shape": model.shape_blend},
+        "ordering": {"hysteresis": _num(model.depth_hysteresis_px)},
         "strokes": strokes, "groups": groups,
+        "constraints": [
+            {**({"id": c.id} if c.id is not None else {}), "above": c.above, "below": c.below,
+             "region": _region(c.region)}
+            for c in model.constraints
+        ],
     }
 
 

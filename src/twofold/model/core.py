@@ -7,10 +7,13 @@ between evaluators and threads without copies. Editing makes a new value (``data
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from twofold.frame import Frame
 
 CurveKind = Literal["bezier", "spline"]
 AnchorMode = Literal["auto", "none"]
@@ -230,8 +233,13 @@ class Model:
                 return s
         raise KeyError(stroke_id)
 
-    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0):  # noqa: ANN201
-        """Evaluate the model in the view (yaw°, pitch°), rolled by ``roll``° at ``time``: a `Frame`."""
+    def pose(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0, time: float = 0.0,
+             previous: Frame | None = None) -> Frame:
+        """Evaluate the model in the view (yaw°, pitch°), rolled by ``roll``° at ``time``: a `Frame`.
+
+        ``previous`` is the frame shown just before, if any: strokes whose depths lie within
+        `depth_hysteresis_px` of each other keep its order (see `twofold.evaluate.ordering`).
+        """
         from twofold.evaluate.pose import evaluator_for
 
-        return evaluator_for(self).pose(yaw, pitch, roll, time)
+        return evaluator_for(self).pose(yaw, pitch, roll, time, previous)

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from twofold.errors import RenderError
-from twofold.frame import Frame
+from twofold.frame import Drawable, Frame
 from twofold.io.atomic import check_output_folder, write_bytes_atomic
 from twofold.render.color import RGBA, paint_color, resolve_style
 from twofold.render.svg import check_points, pixel_size, svg_document
@@ -135,7 +135,8 @@ def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> N
     try:
         canvas.scale(width / frame.width, height / frame.height)
         for d in frame.drawables:
-            flat = check_points(d)
+            parts = [check_points(d)] if not d.subpaths else [
+                check_points(Drawable(d.stroke_id, part, d.closed, d.style, d.depth)) for part in d.parts()]
             st = resolved_by_id.get(id(d.style))
             if st is None:
                 st = resolved_by_id[id(d.style)] = resolve_style(d.style, f"stroke {d.stroke_id!r}")
@@ -143,13 +144,16 @@ def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> N
             if opacity <= 0.0 or (fill is None and stroke is None):
                 continue
             path = Path()
-            path.moveTo(flat[0], flat[1])
-            end = len(flat) - 4 if d.closed else len(flat)
-            for i in range(2, end, 6):
-                path.cubicTo(flat[i], flat[i + 1], flat[i + 2], flat[i + 3], flat[i + 4], flat[i + 5])
-            if d.closed:
-                path.cubicTo(flat[-4], flat[-3], flat[-2], flat[-1], flat[0], flat[1])
-                path.close()
+            if d.fill_rule == "evenodd":
+                path.setFillType(skia.PathFillType.kEvenOdd)
+            for flat in parts:
+                path.moveTo(flat[0], flat[1])
+                end = len(flat) - 4 if d.closed else len(flat)
+                for i in range(2, end, 6):
+                    path.cubicTo(flat[i], flat[i + 1], flat[i + 2], flat[i + 3], flat[i + 4], flat[i + 5])
+                if d.closed:
+                    path.cubicTo(flat[-4], flat[-3], flat[-2], flat[-1], flat[0], flat[1])
+                    path.close()
             # SVG's `opacity` is group opacity: where fill and stroke overlap, the stroke must not show
             # the fill through it, so both go through one layer; otherwise alpha alone is exact.
             layer = opacity < 1.0 and fill is not None and stroke is not None

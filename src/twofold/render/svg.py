@@ -166,6 +166,9 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
     # styles are shared objects within a frame; an identity lookup is cheaper than hashing a Style
     local_styles: dict[int, str] = {}
     for d in drawables:
+        if d.subpaths:
+            out.append(_compound_path(d, used, id_prefix))
+            continue
         flat = check_points(d)
         closed = d.closed
         template = templates[(d.points.shape, closed)]
@@ -182,6 +185,24 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
             out.append(template % (safe, data, *flat, flat[0], flat[1], style))
         else:
             out.append(template % (safe, data, *flat, style))
+
+
+def _compound_path(d: Drawable, used: set[str], id_prefix: str) -> str:
+    """The ``<path>`` of a drawable with several subpaths (a Boolean result): rare, so plainly built."""
+    bodies = []
+    for part in d.parts():
+        flat = check_points(Drawable(d.stroke_id, part, d.closed, d.style, d.depth))
+        coords = " ".join(f"{v:.2f}" for v in (flat + flat[:2] if d.closed else flat))
+        head, _, tail = coords.partition(" ")
+        first, _, rest = tail.partition(" ")
+        bodies.append(f"M{head} {first} C{rest}" + (" Z" if d.closed else ""))
+    safe, data = _ids(d.stroke_id)
+    safe = id_prefix + safe
+    if safe in used:
+        safe = _unique(safe, used)
+    used.add(safe)
+    rule = ' fill-rule="evenodd"' if d.fill_rule == "evenodd" else ""
+    return f'<path id="{safe}" data-stroke="{data}" d="{" ".join(bodies)}"{rule} {_style_attrs(d)}/>\n'
 
 
 def background_element(frame: Frame) -> str:

@@ -153,7 +153,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
     problems = validate(args.model)
     if not problems:
+        from twofold.evaluate.ordering import constraint_cycles
+        from twofold.evaluate.pose import evaluator_for
+
         print(f"{args.model}: valid")
+        for warning, (yaw, pitch) in constraint_cycles(evaluator_for(_load(args.model)).rules):
+            print(f"warning: at ({yaw:g}°, {pitch:g}°) and maybe elsewhere: {warning}")
         return EXIT_OK
     for ptr, msg in problems:
         if ptr:

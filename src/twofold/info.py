@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from twofold.evaluate.ordering import constraint_cycles
 from twofold.evaluate.pose import evaluator_for
 from twofold.model.core import Model
 
@@ -23,6 +24,11 @@ class StrokeInfo:
     anchor_mode: str
     anchor_xyz: tuple[float, float, float]
     group: str | None
+    boolean: str | None = None
+    same_depth_as: str | None = None
+    mirror_of: str | None = None
+    visible: bool = True
+    visibility_rules: int = 0
 
 
 @dataclass(frozen=True)
@@ -31,6 +37,7 @@ class ModelInfo:
     strokes: tuple[StrokeInfo, ...]
     groups: tuple[tuple[str, tuple[str, ...]], ...]
     warnings: tuple[str, ...]
+    constraints: tuple[str, ...] = ()
 
     @property
     def mean_drawn_views(self) -> float:
@@ -47,10 +54,17 @@ def model_info(model: Model) -> ModelInfo:
         drawn = tuple(dict.fromkeys(k.view for k in sk.keys if k.source == "drawn"))
         derived: Counter[str] = Counter(k.source for k in sk.keys if k.source != "drawn")
         a = ev.anchors[0, i]
-        out.append(StrokeInfo(s.id, s.name, s.curve, s.closed, len(s.keys[0].points), drawn, dict(derived),
-                              s.anchor, (float(a[0]), float(a[1]), float(a[2])), ev.group_of.get(s.id)))
+        out.append(StrokeInfo(s.id, s.name, s.curve, s.closed, sk.n_points, drawn, dict(derived),
+                              s.anchor, (float(a[0]), float(a[1]), float(a[2])), ev.group_of.get(s.id),
+                              s.boolean, s.same_depth_as, s.mirror_of, s.visible, len(s.visibility)))
     groups = tuple((g.id, g.strokes) for g in model.groups)
-    return ModelInfo(model.metadata.name, tuple(out), groups, tuple(ev.warnings))
+    constraints = tuple(
+        f"{c.id + ': ' if c.id else ''}{c.above} above {c.below} in a region of {len(c.region.points)} points "
+        f"(yaw {c.region.points[:, 0].min():g}..{c.region.points[:, 0].max():g}°, "
+        f"pitch {c.region.points[:, 1].min():g}..{c.region.points[:, 1].max():g}°)"
+        for c in model.constraints)
+    cycles = tuple(f"at ({y:g}°, {p:g}°) and maybe elsewhere: {w}" for w, (y, p) in constraint_cycles(ev.rules))
+    return ModelInfo(model.metadata.name, tuple(out), groups, tuple(ev.warnings) + cycles, constraints)
 
 
 def format_info(info: ModelInfo, source: str) -> str:
@@ -67,14 +81,28 @@ def format_info(info: ModelInfo, source: str) -> str:
         anchor = f"anchor ({ax:.1f}, {ay:.1f}, {az:.1f})" + (" [mode none: 2D position]" if s.anchor_mode == "none" else "")
         group = f", group {s.group}" if s.group else ""
         lines.append(f"  {label}: {s.curve}, {'closed' if s.closed else 'open'}, {s.points} points{group}")
-        lines.append(f"    drawn views: {views}")
+        if s.mirror_of:
+            lines.append(f"    mirror partner of {s.mirror_of}: its keys, mirrored in the vertical plane")
+        else:
+            lines.append(f"    drawn views: {views}")
         lines.append(f"    derived views: {derived}")
         lines.append(f"    {anchor}")
+        if s.boolean:
+            lines.append(f"    draws the Boolean expression: {s.boolean}")
+        if s.same_depth_as:
+            lines.append(f"    painted just above {s.same_depth_as}")
+        if not s.visible or s.visibility_rules:
+            rules = f", {s.visibility_rules} visibility rule{'s' if s.visibility_rules != 1 else ''}" if s.visibility_rules else ""
+            lines.append(f"    {'hidden' if not s.visible else 'shown'} by default{rules}")
     if info.groups:
         lines.append("")
         lines.append("groups:")
         for gid, members in info.groups:
             lines.append(f"  {gid}: {', '.join(members)}")
+    if info.constraints:
+        lines.append("")
+        lines.append(f"overlap constraints ({len(info.constraints)}):")
+        lines.extend(f"  {c}" for c in info.constraints)
     lines.append("")
     if info.warnings:
         lines.append("warnings:")

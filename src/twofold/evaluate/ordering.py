@@ -161,3 +161,24 @@ def _glue(order: list[int], glued_to: Sequence[int]) -> list[int]:
         if glued_to[s] < 0:
             emit(s)
     return out
+
+
+def constraint_cycles(rules: OrderRules, step_deg: float = 10.0) -> list[tuple[str, tuple[float, float]]]:
+    """Cycles among overlap constraints over a grid of views: (warning, first view where it occurs).
+
+    The grid spans yaw −180..180 and pitch −90..90 every ``step_deg``.
+    """
+    n_c = len(rules.above)
+    if n_c == 0:
+        return []
+    found: dict[str, tuple[float, float]] = {}
+    for pitch in np.arange(-90.0, 90.0 + 1e-9, step_deg):
+        for yaw in np.arange(-180.0, 180.0, step_deg):
+            active = np.flatnonzero(rules.regions.contains(float(yaw), float(pitch))[:n_c])
+            if len(active) < 2:
+                continue
+            _, warnings = _break_cycles([(int(rules.below[c]), int(rules.above[c]), int(c)) for c in active],
+                                        rules.constraint_names)
+            for w in warnings:
+                found.setdefault(w, (float(yaw), float(pitch)))
+    return list(found.items())

@@ -78,11 +78,27 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--size", type=_positive_int, default=512, help="pixels of the longer side (default: 512)")
     t.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
 
+    sh = sub.add_parser("sheet", help="a contact sheet of twelve views, as SVG or PNG")
+    sh.add_argument("model", help="model file (.json) or the name of a bundled sample")
+    sh.add_argument("-o", "--output", required=True, help="sheet.svg or sheet.png")
+    sh.add_argument("--size", type=_positive_int, default=192, help="pixels of each view (default: 192)")
+    sh.add_argument("--columns", type=_positive_int, default=4, help="views per row (default: 4)")
+
     i = sub.add_parser("info", help="strokes, groups, key views, anchors and warnings of a model")
     i.add_argument("model", help="model file (.json) or the name of a bundled sample")
 
     v = sub.add_parser("validate", help="check a model file; one line per problem, exit 1 if any")
     v.add_argument("model", help="model file (.json)")
+
+    imp = sub.add_parser("import", help="make a model from other files")
+    kinds = imp.add_subparsers(dest="kind", metavar="KIND", parser_class=_Parser, required=True)
+    ir = kinds.add_parser("rivers", help="a save file of the 2.5D Cartoon Models designer tool (.xml)")
+    ir.add_argument("file", help="the designer's .xml save file")
+    ir.add_argument("-o", "--output", required=True, help="the model file to write (.json)")
+    isv = kinds.add_parser("svg", help="one SVG file per key view: front.svg@0,0 side.svg@90,0 top.svg@0,-90")
+    isv.add_argument("views", nargs="+", metavar="FILE@YAW,PITCH", help="an SVG file and the view it is drawn in")
+    isv.add_argument("-o", "--output", required=True, help="the model file to write (.json)")
+    isv.add_argument("--name", help="the model's name (default: the output file's name)")
     return p
 
 
@@ -140,6 +156,20 @@ def _cmd_turntable(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_sheet(args: argparse.Namespace) -> int:
+    from twofold.demo import SHEET_VIEWS
+    from twofold.render.sheet import write_contact_sheet
+
+    out = Path(args.output)
+    if out.suffix.lower() not in (".svg", ".png"):
+        raise TwofoldError(f"{out}: unknown output kind {out.suffix or '(no extension)'!r}; use .svg or .png")
+    model = _load(args.model)
+    frames = [model.pose(yaw, pitch) for yaw, pitch in SHEET_VIEWS]
+    write_contact_sheet(frames, out, columns=args.columns, cell_size=args.size, labels="view")
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     from twofold.info import format_info, model_info
 
@@ -168,8 +198,41 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return EXIT_ERROR
 
 
-COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "info": _cmd_info,
-            "validate": _cmd_validate}
+def _report_import(result: object, output: str) -> None:
+    warnings = getattr(result, "warnings", ())
+    resampled = getattr(result, "resampled", ())
+    model = getattr(result, "model")
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
+    if resampled:
+        print(f"resampled to a common point count: {', '.join(resampled)}")
+    print(f"wrote {output}: {len(model.strokes)} strokes, {len(model.groups)} groups, "
+          f"{len(model.constraints)} overlap constraints")
+
+
+def _cmd_import(args: argparse.Namespace) -> int:
+    from twofold.io.jsonfile import save
+
+    out = Path(args.output)
+    if out.suffix.lower() != ".json":
+        raise TwofoldError(f"{out}: a model file ends in .json")
+    if args.kind == "rivers":
+        from twofold.io.rivers import import_rivers
+
+        result: object = import_rivers(args.file)
+    else:
+        from twofold.io.svg_import import import_svg_views, parse_view_spec
+
+        specs = [parse_view_spec(v) for v in args.views]
+        result = import_svg_views(specs, name=args.name or out.stem)
+    save(getattr(result, "model"), out)
+    _report_import(result, str(out))
+    return EXIT_OK
+
+
+COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "sheet": _cmd_sheet,
+            "info": _cmd_info,
+            "validate": _cmd_validate, "import": _cmd_import}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -39,11 +39,10 @@ def run_demo(folder: Path, sample: str = "head", size: int = 384, progress: bool
     folder.mkdir(exist_ok=True)
     model = load(sample_path(sample))
     frames = [model.pose(yaw, pitch) for yaw, pitch in SHEET_VIEWS]
-    labels = [f"yaw {y:g}°  pitch {p:g}°" for y, p in SHEET_VIEWS]
     files: list[tuple[str, Path]] = []
     for ext in ("svg", "png"):
         path = folder / f"{sample}-views.{ext}"
-        write_contact_sheet(frames, path, columns=4, cell_size=size // 2, labels=labels)
+        write_contact_sheet(frames, path, columns=4, cell_size=size // 2, labels="view")
         files.append((f"contact sheet ({ext.upper()})", path))
     for ext in ("gif", "mp4"):
         path = folder / f"{sample}-turntable.{ext}"

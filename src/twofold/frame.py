@@ -57,12 +57,13 @@ class Frame:
     """
 
     __slots__ = ("width", "height", "background", "yaw_deg", "pitch_deg", "roll_deg", "time", "warnings",
-                 "_drawables", "_lazy")
+                 "_drawables", "_lazy", "_order")
 
     def __init__(self, width: float, height: float, background: str | None,
                  drawables: tuple[Drawable, ...] | None = None, yaw_deg: float = 0.0, pitch_deg: float = 0.0,
                  roll_deg: float = 0.0, time: float = 0.0, warnings: tuple[str, ...] = (),
-                 _lazy: Callable[[], tuple[Drawable, ...]] | None = None) -> None:
+                 _lazy: Callable[[], tuple[Drawable, ...]] | None = None,
+                 _order: tuple[str, ...] | None = None) -> None:
         if drawables is None and _lazy is None:
             drawables = ()
         self.width = width
@@ -75,6 +76,7 @@ class Frame:
         self.warnings = tuple(warnings)
         self._drawables = None if drawables is None else tuple(drawables)
         self._lazy = _lazy
+        self._order = _order
 
     @property
     def drawables(self) -> tuple[Drawable, ...]:
@@ -91,7 +93,9 @@ class Frame:
 
     @property
     def order(self) -> list[str]:
-        """Stroke ids back to front."""
+        """Ids of the strokes shown, back to front (known without building the drawables)."""
+        if self._order is not None:
+            return list(self._order)
         return [d.stroke_id for d in self.drawables]
 
     def drawable(self, stroke_id: str) -> Drawable:

@@ -166,3 +166,12 @@ def test_demo_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[st
     # consecutive turntable frames differ: the head turns
     diffs = [np.abs(gif[i].astype(int) - gif[i + 1].astype(int)).mean() for i in range(len(gif) - 1)]
     assert min(diffs) > 0
+
+
+def test_sheet(ball_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "sheet.png"
+    code, _, _ = run(["sheet", str(ball_file), "-o", str(out), "--size", "64", "--columns", "6"], capsys)
+    assert code == 0
+    assert iio.imread(out).shape[1] >= 6 * 64
+    code, _, err = run(["sheet", str(ball_file), "-o", str(tmp_path / "sheet.gif")], capsys)
+    assert code == 1 and "unknown output kind" in err

@@ -16,7 +16,7 @@ the geometry is computed with shapely.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,25 +158,25 @@ def resolve_name(name: str, ids: Mapping[str, int], by_name: Mapping[str, list[i
     return f"no stroke has the id or name {name!r}"
 
 
+def _union_terms(tree: Expr) -> list[Expr]:
+    """The operands of a chain of unions (a + b + c), so that they are merged in one call."""
+    if isinstance(tree, Op) and tree.op == "union":
+        return _union_terms(tree.left) + _union_terms(tree.right)
+    return [tree]
+
+
 def evaluate(tree: Expr, operand: Callable[[str], object]):  # noqa: ANN201
     """The shapely geometry of ``tree``; ``operand(name)`` gives each name's geometry."""
+    import shapely
+
     if isinstance(tree, Name):
         return operand(tree.name)
-    left, right = evaluate(tree.left, operand), evaluate(tree.right, operand)
     if tree.op == "union":
-        return left.union(right)
+        return shapely.union_all([evaluate(t, operand) for t in _union_terms(tree)])
+    left, right = evaluate(tree.left, operand), evaluate(tree.right, operand)
     if tree.op == "intersection":
         return left.intersection(right)
     return left.difference(right)
-
-
-def polygon_of(outline: NDArray[np.float64]):  # noqa: ANN201
-    """A valid shapely (multi)polygon filled by a closed outline (N, 2)."""
-    import shapely
-
-    if len(outline) < 3:
-        return shapely.Polygon()
-    return shapely.make_valid(shapely.Polygon(outline))
 
 
 def rings_of(geometry) -> list[NDArray[np.float64]]:  # noqa: ANN001
@@ -196,7 +196,9 @@ def rings_of(geometry) -> list[NDArray[np.float64]]:  # noqa: ANN001
 
 def rings_to_bezier(rings: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], tuple[int, ...]]:
     """Closed polygon rings as one Bézier control polygon of straight segments, and its subpath starts."""
-    parts, starts, n = [], [], 0
+    parts: list[NDArray[np.float64]] = []
+    starts: list[int] = []
+    n = 0
     for ring in rings:
         nxt = np.roll(ring, -1, axis=0)
         seg = np.stack([ring, ring + (nxt - ring) / 3.0, ring + 2.0 * (nxt - ring) / 3.0], axis=1).reshape(-1, 2)
@@ -249,21 +251,57 @@ class BooleanPlan:
             visit(i, ())
         return cls(trees, refs, tuple(order))
 
-    def results(self, outline: Callable[[int], NDArray[np.float64]]) -> dict[int, object]:
-        """Shapely geometries of every Boolean stroke in one view.
+    @property
+    def operands(self) -> tuple[int, ...]:
+        """Every stroke whose outline some expression uses, in index order."""
+        return tuple(sorted({j for refs in self.refs.values() for j in refs.values()}))
 
-        ``outline(i)`` gives stroke i's posed outline as a closed polygon (N, 2).
-        """
-        raw: dict[int, object] = {}
+    def results(self, outlines: Mapping[int, object]) -> dict[int, object]:
+        """Shapely geometries of every Boolean stroke in one view, from the operands' outlines."""
         out: dict[int, object] = {}
-
-        def shape(i: int) -> object:
-            if i not in raw:
-                raw[i] = polygon_of(outline(i))
-            return raw[i]
-
         for i in self.order:
             refs = self.refs[i]
-            out[i] = evaluate(self.trees[i], lambda name, i=i, refs=refs: (
-                shape(i) if refs[name] == i else out.get(refs[name]) if refs[name] in out else shape(refs[name])))
+
+            def operand(name: str, i: int = i, refs: dict[str, int] = refs) -> object:
+                # the stroke itself is its own outline; another stroke is what it draws
+                j = refs[name]
+                return outlines[i] if j == i else out[j] if j in out else outlines[j]
+
+            out[i] = evaluate(self.trees[i], operand)
         return out
+
+
+class OutlineBatch:
+    """Filled polygons of several posed strokes at once: one flattening, one shapely construction.
+
+    Built once per model from where each stroke's Bézier control points sit in the posed array.
+    """
+
+    def __init__(self, strokes: Sequence[int], offsets: Sequence[int], closed: Sequence[bool],
+                 per_segment: int) -> None:
+        from twofold.io.resample import bernstein
+
+        self.strokes = tuple(strokes)
+        gathers, ring_ids = [], []
+        for r, i in enumerate(self.strokes):
+            start, stop = offsets[i], offsets[i + 1]
+            idx = np.arange(start, stop)
+            if closed[i]:
+                idx = np.append(idx, start)  # the last segment returns to the first point
+            segs = (len(idx) - 1) // 3
+            gathers.append(idx[3 * np.arange(segs)[:, None] + np.arange(4)])
+            ring_ids.append(np.full(segs * per_segment, r))
+        self._gather = np.concatenate(gathers) if gathers else np.zeros((0, 4), np.intp)
+        self._ring_ids = np.concatenate(ring_ids) if ring_ids else np.zeros(0, np.intp)
+        self._basis = bernstein(per_segment)
+
+    def polygons(self, points: NDArray[np.float64]) -> dict[int, object]:
+        """Stroke index -> valid shapely geometry of its filled outline, for posed ``points`` (M, 2)."""
+        import shapely
+
+        if not self.strokes:
+            return {}
+        coords = np.einsum("kc,scd->skd", self._basis, points[self._gather]).reshape(-1, 2)
+        rings = shapely.linearrings(coords, indices=self._ring_ids)
+        polys = shapely.make_valid(shapely.polygons(rings))
+        return dict(zip(self.strokes, polys, strict=True))

@@ -43,9 +43,10 @@ def hysteresis_order(depth: NDArray[np.float64], previous: Sequence[int], band: 
     An insertion sort of the previous order: a stroke moves behind the ones before it only while they
     are nearer than it by more than the band. Strokes missing from ``previous`` join in depth order.
     """
-    seen = set(previous)
     start = [i for i in previous if 0 <= i < len(depth)]
-    start += [int(i) for i in depth_order(depth) if int(i) not in seen]
+    if len(start) < len(depth):
+        seen = set(start)
+        start += [int(i) for i in depth_order(depth) if int(i) not in seen]
     out: list[int] = []
     for i in start:
         j = len(out)

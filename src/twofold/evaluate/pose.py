@@ -33,19 +33,18 @@ from twofold.errors import ViewError
 from twofold.evaluate.anchors import normal_equations, solve_anchors
 from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys
-from twofold.evaluate.boolean import BooleanPlan, rings_of, rings_to_bezier
+from twofold.evaluate.boolean import BooleanPlan, OutlineBatch, rings_of, rings_to_bezier
 from twofold.evaluate.ordering import OrderRules, paint_order
 from twofold.evaluate.regions import RegionSet
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
 from twofold.evaluate.weights import ViewWeights
 from twofold.frame import Drawable, Frame
 from twofold.io.jsonfile import check_model
-from twofold.io.resample import flatten_bezier
 from twofold.model.core import KeyDrawing, Model, Stroke
 
 
 #: points per cubic segment of an operand's outline in a Boolean operation
-BOOLEAN_SAMPLES_PER_SEGMENT = 8
+BOOLEAN_SAMPLES_PER_SEGMENT = 4
 
 #: a stroke whose anchor misses a key view's centre by more than this many pixels, and by more than
 #: `ANCHOR_DISAGREEMENT_SIZE` of its own size, gets a warning: the centre of a big silhouette moves
@@ -212,6 +211,8 @@ class Evaluator:
                 by_name.setdefault(s.name, []).append(i)
         self.booleans = BooleanPlan.build({i: s.boolean for i, s in enumerate(strokes) if s.boolean},
                                           self._index, by_name)
+        self._outlines = OutlineBatch(self.booleans.operands, self._out_off, [s.closed for s in strokes],
+                                      BOOLEAN_SAMPLES_PER_SEGMENT)
         self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)
 
     def _check_anchors(self, sk: list[StrokeKeys], anchors: NDArray[np.float64]) -> None:
@@ -256,11 +257,10 @@ class Evaluator:
         if previous is not None:
             before = [self._index[sid] for sid in previous.order if sid in self._index]
         order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before)
-        meta, off, booleans = self._meta, self._out_off, self.booleans
+        meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
 
         def build() -> tuple[Drawable, ...]:
-            results = booleans.results(lambda i: _outline(points[off[i]:off[i + 1]], meta[i][1])) \
-                if booleans.trees else {}
+            results = booleans.results(outlines.polygons(points)) if booleans.trees else {}
             out = []
             for i in order:
                 sid, closed, style, name = meta[i]
@@ -273,7 +273,7 @@ class Evaluator:
             return tuple(out)
 
         return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
-                     tuple(warnings), _lazy=build)
+                     tuple(warnings), _lazy=build, _order=tuple(meta[i][0] for i in order))
 
     def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
         """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,).
@@ -317,11 +317,6 @@ class Evaluator:
             out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
         out += self._half
         return out.view(np.float64).reshape(-1, 2), depth
-
-
-def _outline(bezier: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
-    """A posed stroke's outline as a closed polygon, for Boolean operations."""
-    return flatten_bezier(bezier, closed, BOOLEAN_SAMPLES_PER_SEGMENT)
 
 
 def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:

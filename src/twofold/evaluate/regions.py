@@ -32,24 +32,21 @@ class RegionSet:
         d = self._b - self._a
         self._d = d
         self._len2 = np.maximum((d**2).sum(axis=1), 1e-300)
+        # edges are stored polygon after polygon: per-polygon counts are sums over these runs
+        self._starts = np.flatnonzero(np.r_[True, np.diff(self._owner) != 0]) if self.n else np.zeros(0, np.intp)
 
     def contains(self, yaw_deg: float, pitch_deg: float) -> NDArray[np.bool_]:
-        """(n,) bool: which polygons contain the view."""
+        """(n,) bool: which polygons contain the view (the view and its copies at yaw ± 360 at once)."""
         if self.n == 0:
             return np.zeros(0, dtype=bool)
-        inside = np.zeros(self.n, dtype=bool)
-        for shift in (0.0, -360.0, 360.0):
-            inside |= self._contains_point(yaw_deg + shift, pitch_deg)
-        return inside
-
-    def _contains_point(self, x: float, y: float) -> NDArray[np.bool_]:
-        a, b, d = self._a, self._b, self._d
-        straddle = (a[:, 1] > y) != (b[:, 1] > y)
+        a, d = self._a, self._d
+        x = np.array([[yaw_deg], [yaw_deg - 360.0], [yaw_deg + 360.0]])  # (3, 1) against (E,) edges
+        y = pitch_deg
+        straddle = (a[:, 1] > y) != (self._b[:, 1] > y)
         with np.errstate(divide="ignore", invalid="ignore"):
             x_cross = a[:, 0] + (y - a[:, 1]) * d[:, 0] / d[:, 1]
-        crossings = straddle & (x < x_cross)
-        odd = np.bincount(self._owner, weights=crossings, minlength=self.n) % 2 == 1
+        crossings = np.add.reduceat(straddle & (x < x_cross), self._starts, axis=1)  # (3, n)
         t = np.clip(((x - a[:, 0]) * d[:, 0] + (y - a[:, 1]) * d[:, 1]) / self._len2, 0.0, 1.0)
         dist2 = (a[:, 0] + t * d[:, 0] - x) ** 2 + (a[:, 1] + t * d[:, 1] - y) ** 2
-        on_edge = np.bincount(self._owner, weights=dist2 <= _ON_EDGE**2, minlength=self.n) > 0
-        return odd | on_edge
+        on_edge = np.add.reduceat(dist2 <= _ON_EDGE**2, self._starts, axis=1)
+        return ((crossings % 2 == 1) | (on_edge > 0)).any(axis=0)

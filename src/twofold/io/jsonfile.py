@@ -24,6 +24,7 @@ from twofold.evaluate.curves import bezier_point_count_ok, min_spline_points
 from twofold.evaluate.graphs import find_cycle
 from twofold.evaluate.views import view_key
 from twofold.io.atomic import write_text_atomic
+from twofold.io.files import read_input
 from twofold.model.core import (
     DEFAULT_HYSTERESIS_PX,
     Canvas,
@@ -88,14 +89,7 @@ def _find_non_finite(node: Any, path: tuple[Any, ...]):  # noqa: ANN202
 def read_document(path: str | os.PathLike[str]) -> Any:
     """The parsed JSON of a model file, or a `FileFormatError` saying why it can't be read."""
     p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise FileFormatError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise FileFormatError(f"{p}: is a folder, not a model file") from None
-    except OSError as e:
-        raise FileFormatError(f"{p}: cannot be read: {e.strerror}") from None
+    raw = read_input(p, "a model file")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:

@@ -9,6 +9,7 @@ point are left to the evaluator's correspondence step (`twofold.evaluate.corresp
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,14 +20,21 @@ from twofold.evaluate.curves import to_bezier
 SAMPLES_PER_SEGMENT = 24
 
 
+@lru_cache(maxsize=16)
+def bernstein(per_segment: int) -> NDArray[np.float64]:
+    """(per_segment, 4): the cubic Bernstein weights at t = 0, 1/k, …, (k−1)/k."""
+    t = np.linspace(0.0, 1.0, per_segment, endpoint=False)[:, None]
+    u = 1.0 - t
+    return np.concatenate([u**3, 3 * u**2 * t, 3 * u * t**2, t**3], axis=1)
+
+
 def flatten_bezier(bezier: NDArray[np.float64], closed: bool, per_segment: int = SAMPLES_PER_SEGMENT) -> NDArray:
     """Points along a Bézier control polygon (Drawable layout): (S·per_segment + 1, 2), ends included."""
     pts = np.concatenate([bezier, bezier[:1]]) if closed else bezier
     segs = (len(pts) - 1) // 3
-    p0, c1, c2, p1 = (pts[0:3 * segs:3], pts[1:3 * segs:3], pts[2:3 * segs:3], pts[3:3 * segs + 1:3])
-    t = np.linspace(0.0, 1.0, per_segment, endpoint=False)[None, :, None]
-    u = 1.0 - t
-    curve = (u**3 * p0[:, None] + 3 * u**2 * t * c1[:, None] + 3 * u * t**2 * c2[:, None] + t**3 * p1[:, None])
+    # each segment's four control points, overlapping at the shared ends
+    idx = 3 * np.arange(segs)[:, None] + np.arange(4)
+    curve = np.einsum("kc,scd->skd", bernstein(per_segment), pts[idx])
     return np.concatenate([curve.reshape(-1, 2), pts[-1:]])
 
 

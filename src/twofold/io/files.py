@@ -10,10 +10,15 @@ from twofold.errors import FileFormatError
 from twofold.model.core import Model
 
 
-def read_input(path: str | os.PathLike[str], kind: str) -> bytes:
-    """The bytes of an input file, or a `FileFormatError` naming it (``kind``: "a model file", …)."""
+def read_input(path: str | os.PathLike[str], kind: str, max_bytes: int | None = None) -> bytes:
+    """The bytes of an input file, or a `FileFormatError` naming it (``kind``: "a model file", …).
+
+    ``max_bytes`` refuses a larger file before reading it.
+    """
     p = Path(path)
     try:
+        if max_bytes is not None and p.is_file() and (size := p.stat().st_size) > max_bytes:
+            raise FileFormatError(f"{p}: {size} bytes, more than the {max_bytes} {kind} may have")
         return p.read_bytes()
     except FileNotFoundError:
         raise FileFormatError(f"{p}: no such file") from None

@@ -63,8 +63,10 @@ def common_count(keys: Sequence[NDArray[np.float64]], curve: str, closed: bool,
     """The keys of one stroke as spline handles of one count: (handles per key, whether any changed).
 
     When every key already has the same count they are returned as they are, and the stroke keeps its
-    curve kind. Otherwise each is resampled to spline handles, as many as the largest key has on-curve
-    points (at least 4), and the stroke's curve kind becomes ``"spline"``.
+    curve kind. Otherwise the keys become spline handles, as many as the largest key has on-curve points
+    (at least 4), and the stroke's curve kind becomes ``"spline"``: a spline key that already has that
+    many handles is kept as drawn (resampling it would move its curve), the others are sampled by arc
+    length.
     """
     counts = {len(k) for k in keys}
     if len(counts) <= 1:
@@ -73,4 +75,6 @@ def common_count(keys: Sequence[NDArray[np.float64]], curve: str, closed: bool,
     if curve == "bezier":
         n = max(n // 3, 4)  # on-curve points of the widest key
     flags = list(sharp) if sharp is not None else [None] * len(keys)
-    return [resample_curve(k, curve, closed, n, f) for k, f in zip(keys, flags, strict=True)], True
+    out = [np.asarray(k, float) if curve == "spline" and len(k) == n else resample_curve(k, curve, closed, n, f)
+           for k, f in zip(keys, flags, strict=True)]
+    return out, True

@@ -76,6 +76,25 @@ def main() -> None:
         verdict = ("ok" if t <= 0.010 else "MISS") if n == 1000 else ""
         rows.append((f"pose, {n:,} strokes", f"{t * 1e3:.3f} ms", target, verdict))
 
+    alien = Path(__file__).resolve().parents[2] / "shared" / "rivers" / "alien.xml"
+    if alien.exists():
+        from twofold.io.rivers import import_rivers
+
+        am = import_rivers(alien).model
+        aev = evaluator_for(am)
+        previous = [None]
+
+        def alien_pose() -> object:
+            previous[0] = aev.pose(next(yaws) * 0.37 % 360 - 180, 10.0, previous=previous[0])
+            return previous[0].drawables  # Booleans are evaluated when the drawables are read
+
+        t = median_seconds(alien_pose, 300)
+        rows.append((f"alien pose + drawables ({sum(1 for s in am.strokes if s.boolean)} Booleans, "
+                     f"{len(am.constraints)} constraints)", f"{1 / t:,.0f} poses/s", "≥ 1,000 poses/s",
+                     "ok" if 1 / t >= 1000 else "MISS"))
+    else:
+        rows.append(("alien pose (the Rivers alien.xml is not beside the project)", "skipped", "", ""))
+
     widths = [max(len(r[i]) for r in rows + [("benchmark", "median", "target", "")]) for i in range(4)]
     header = ("benchmark", "median", "target", "")
     print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))

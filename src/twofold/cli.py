@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from twofold import __version__
 from twofold.errors import ModelError, TwofoldError
+from twofold.frame import Frame
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 
@@ -132,6 +133,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise TwofoldError(f"{out}: unknown output kind {suffix or '(no extension)'!r}; use .svg or .png")
     model = _load(args.model)
     frame = model.pose(yaw=args.yaw, pitch=args.pitch, roll=args.roll, time=args.time)
+    for w in frame.warnings:
+        print(f"warning: {w}", file=sys.stderr)
     if suffix == ".svg":
         write_svg(frame, out, size=args.size)
     else:
@@ -148,10 +151,20 @@ def _cmd_turntable(args: argparse.Namespace) -> int:
 
     animation_kind(args.output)  # an unknown kind fails before any work
     model = _load(args.model)
-    frames = turntable(model, frames=args.frames, pitch=args.pitch, time=args.time)
+    seen: dict[str, float] = {}
+
+    def noting_warnings(frames: Iterator[Frame]) -> Iterator[Frame]:
+        for frame in frames:
+            for w in frame.warnings:
+                seen.setdefault(w, frame.yaw_deg)
+            yield frame
+
+    frames = noting_warnings(turntable(model, frames=args.frames, pitch=args.pitch, time=args.time))
     with tqdm(total=args.frames, unit="frame", desc="turntable", disable=args.no_progress or None,
               file=sys.stderr) as bar:
         write_animation(frames, args.output, fps=args.fps, size=args.size, progress=bar)
+    for w, yaw in seen.items():
+        print(f"warning: from yaw {yaw:g}°: {w}", file=sys.stderr)
     print(f"wrote {args.output} ({args.frames} frames at pitch {args.pitch:g}°)")
     return EXIT_OK
 

@@ -175,3 +175,19 @@ def test_sheet(ball_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert iio.imread(out).shape[1] >= 6 * 64
     code, _, err = run(["sheet", str(ball_file), "-o", str(tmp_path / "sheet.gif")], capsys)
     assert code == 1 and "unknown output kind" in err
+
+
+def test_render_and_turntable_print_constraint_cycle_warnings(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = json.loads(json.dumps(BALL))
+    everywhere = [[-180, -90], [180, -90], [180, 90], [-180, 90]]
+    doc["constraints"] = [{"id": "one", "above": "ball", "below": "nose", "region": everywhere},
+                          {"id": "two", "above": "nose", "below": "ball", "region": everywhere}]
+    path = tmp_path / "cycle.json"
+    path.write_text(json.dumps(doc))
+    code, _, err = run(["render", str(path), "-o", str(tmp_path / "x.svg")], capsys)
+    assert code == 0 and "dropped the most recent of them" in err and "two" in err
+    code, _, err = run(["turntable", str(path), "-o", str(tmp_path / "t.gif"), "--frames", "4", "--size", "32",
+                        "--no-progress"], capsys)
+    assert code == 0 and err.count("dropped the most recent") == 1
+    code, out, _ = run(["validate", str(path)], capsys)
+    assert code == 0 and "warning:" in out and "two" in out

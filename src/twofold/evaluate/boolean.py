@@ -301,7 +301,10 @@ class OutlineBatch:
 
         if not self.strokes:
             return {}
-        coords = np.einsum("kc,scd->skd", self._basis, points[self._gather]).reshape(-1, 2)
-        rings = shapely.linearrings(coords, indices=self._ring_ids)
-        polys = shapely.make_valid(shapely.polygons(rings))
+        coords = (self._basis @ points[self._gather]).reshape(-1, 2)
+        polys = shapely.polygons(shapely.linearrings(coords, indices=self._ring_ids))
+        # most outlines do not cross themselves: repair only those that do, as filled areas ("structure")
+        bad = ~shapely.is_valid(polys)
+        if bad.any():
+            polys[bad] = shapely.make_valid(polys[bad], method="structure")
         return dict(zip(self.strokes, polys, strict=True))

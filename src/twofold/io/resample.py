@@ -34,7 +34,7 @@ def flatten_bezier(bezier: NDArray[np.float64], closed: bool, per_segment: int =
     segs = (len(pts) - 1) // 3
     # each segment's four control points, overlapping at the shared ends
     idx = 3 * np.arange(segs)[:, None] + np.arange(4)
-    curve = np.einsum("kc,scd->skd", bernstein(per_segment), pts[idx])
+    curve = bernstein(per_segment) @ pts[idx]  # (segments, per_segment, 2)
     return np.concatenate([curve.reshape(-1, 2), pts[-1:]])
 
 

@@ -389,3 +389,55 @@ def test_alien_renders(alien: RiversImport, tmp_path: Path) -> None:
     for i, (yaw, pitch) in enumerate([(0, 0), (90, 0), (0, -90), (45, -30)]):
         m.pose(yaw, pitch).to_png(tmp_path / f"{i}.png", size=128)
         assert (tmp_path / f"{i}.png").stat().st_size > 1000
+
+
+def _views() -> list[tuple[float, float]]:
+    return [(float(y), float(p)) for p in (-60, -30, 0, 30) for y in range(-180, 180, 30)]
+
+
+def test_alien_pupils_stay_on_their_eyes(alien: RiversImport) -> None:
+    import shapely
+
+    from twofold.io.resample import flatten_bezier
+
+    m = alien.model
+    for yaw, pitch in _views():
+        frame = m.pose(yaw, pitch)
+        order = frame.order
+        for eye, pupil in (("righteye", "rightpupil"), ("centereye", "centerpupil"), ("lefteye", "leftpupil")):
+            assert order.index(pupil) == order.index(eye) + 1, (yaw, pitch, eye)
+            outline = shapely.Polygon(flatten_bezier(frame.drawable(eye).points, True)).buffer(2.0)
+            assert outline.contains(shapely.Point(frame.drawable(pupil).points.mean(axis=0))), (yaw, pitch, pupil)
+
+
+def test_alien_boolean_torso_and_hands_are_single_shapes(alien: RiversImport) -> None:
+    """Around the turntable and from above, below and the side, each union is one outline.
+
+    (Steep views far from every key can part a finger tip from the hand: at (−120°, −60°) a 7 px² sliver.)
+    """
+    m = alien.model
+    views = [(float(y), float(p)) for p in (-30, 0, 30) for y in range(-180, 180, 15)] + [(0.0, -90.0), (0.0, 60.0)]
+    for yaw, pitch in views:
+        frame = m.pose(yaw, pitch)
+        for sid in ("torso", "lefthand", "righthand"):
+            if sid in frame.order:
+                assert len(frame.drawable(sid).parts()) == 1, (yaw, pitch, sid)
+
+
+def test_alien_key_views_give_back_the_drawings(alien: RiversImport) -> None:
+    """At a drawn key view each stroke is its key drawing, up to the anchor's placement."""
+    from twofold.evaluate.pose import evaluator_for
+
+    m = alien.model
+    ev = evaluator_for(m)
+    for yaw, pitch in [(0.0, 0.0), (90.0, 0.0), (0.0, -90.0)]:
+        frame = m.pose(yaw, pitch)
+        for i, s in enumerate(m.strokes):
+            if s.boolean or s.id not in frame.order:
+                continue
+            key = next(k for k in ev.stroke_keys[i].keys if k.source == "drawn" and k.time == 0
+                       and (k.yaw_deg, k.pitch_deg) == (yaw, pitch))
+            drawn = key.points - key.points.mean(axis=0)
+            got = frame.drawable(s.id).points[::3]  # on-curve points are the spline's handles
+            got = got - got.mean(axis=0)
+            assert np.abs(np.sort(got, axis=0) - np.sort(drawn, axis=0)).max() < 1e-6, (yaw, pitch, s.id)

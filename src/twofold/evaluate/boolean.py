@@ -179,18 +179,25 @@ def evaluate(tree: Expr, operand: Callable[[str], object]):  # noqa: ANN201
     return left.difference(right)
 
 
+#: rings of a Boolean result smaller than this (square pixels) are round-off slivers, not drawn
+MIN_RING_AREA_PX2 = 0.5
+
+
 def rings_of(geometry) -> list[NDArray[np.float64]]:  # noqa: ANN001
-    """The closed rings of a shapely geometry's polygons (exteriors and holes), last point dropped."""
+    """The closed rings of a shapely geometry's polygons (exteriors and holes), last point dropped.
+
+    Slivers below `MIN_RING_AREA_PX2` that overlay operations leave behind are dropped.
+    """
     import shapely
 
     rings: list[NDArray[np.float64]] = []
     for poly in shapely.get_parts(geometry):
-        if poly.geom_type != "Polygon" or poly.is_empty:
+        if poly.geom_type != "Polygon" or poly.is_empty or poly.area < MIN_RING_AREA_PX2:
             continue
-        for ring in (poly.exterior, *poly.interiors):
-            xy = np.asarray(ring.coords)[:-1]
-            if len(xy) >= 3:
-                rings.append(xy)
+        rings.append(np.asarray(poly.exterior.coords)[:-1])
+        for hole in poly.interiors:
+            if shapely.Polygon(hole).area >= MIN_RING_AREA_PX2:
+                rings.append(np.asarray(hole.coords)[:-1])
     return rings
 
 

@@ -106,23 +106,9 @@ def flags(n: int, *sharp_at: int) -> np.ndarray:
     return s
 
 
-def mirrored(stroke: Stroke, new_id: str, name: str) -> Stroke:
-    """``stroke`` mirrored through the plane x = 0: keys at (−yaw, pitch), image x negated.
-
-    The point order is reversed after index 0, so the copy still starts at its top landmark and runs
-    clockwise on screen.
-    """
-    keys = []
-    for k in stroke.keys:
-        pts = np.asarray(k.points) * np.array([-1.0, 1.0])
-        sharp = np.asarray(k.sharp)
-        if stroke.closed:
-            order = np.concatenate([[0], np.arange(len(pts) - 1, 0, -1)])
-            pts, sharp = pts[order], sharp[order]
-        keys.append(KeyDrawing(-k.yaw_deg + 0.0, k.pitch_deg, pts,
-                               time=k.time, sharp=sharp))
-    return Stroke(new_id, tuple(keys), name=name, style=stroke.style, closed=stroke.closed,
-                  curve=stroke.curve, anchor=stroke.anchor, derive=stroke.derive)
+def mirror_partner(stroke: Stroke, new_id: str, name: str) -> Stroke:
+    """The mirror partner of ``stroke``: no keys of its own, twofold mirrors the source's through x = 0."""
+    return Stroke(new_id, (), name=name, style=stroke.style, anchor=stroke.anchor, mirror_of=stroke.id)
 
 
 def anchor_of(views: np.ndarray, centres: np.ndarray) -> np.ndarray:
@@ -140,6 +126,8 @@ def check(model: Model) -> list[str]:
     anchor its drawn keys give and how far the worst key's centre lies from that anchor's projection."""
     notes = []
     for s in model.strokes:
+        if s.mirror_of is not None:
+            continue  # no keys of its own: its source's are checked
         n = {len(k.points) for k in s.keys}
         if len(n) != 1:
             raise SystemExit(f"{s.id}: keys have different point counts {sorted(n)}")
@@ -368,7 +356,8 @@ def head_model() -> Model:
              "brow_l": ("brow_r", "eyebrow (screen right)"), "cheek_l": ("cheek_r", "cheek (screen right)"),
              "eye_l": ("eye_r", "eye (screen right)"), "pupil_l": ("pupil_r", "pupil (screen right)"),
              "shine_l": ("shine_r", "eye shine (screen right)")}
-    right = [mirrored(s, *names[s.id]) for s in left]
+    # one side drawn gives two: the right-hand parts are mirror partners of the left-hand ones
+    right = [mirror_partner(s, *names[s.id]) for s in left]
     by_id = {s.id: s for s in left + right}
     # model order breaks depth ties: inside a group (one anchor, one depth) it stacks white, pupil,
     # shine, and ear, inner ear. (Exactly at yaw ±90° the centred strokes all have depth ~0 and their

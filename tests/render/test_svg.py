@@ -204,3 +204,9 @@ def test_write_svg_is_atomic_and_matches(tmp_path: Path, frame: Frame) -> None:
 def test_write_svg_into_a_missing_folder_is_a_render_error(tmp_path: Path, frame: Frame) -> None:
     with pytest.raises(OutputError, match="does not exist"):
         write_svg(frame, tmp_path / "nope" / "f.svg")
+
+
+def test_a_frame_shows_itself_in_jupyter_as_svg(frame: Frame) -> None:
+    text = frame._repr_svg_()
+    root = parse(text)
+    assert root.tag == f"{NS}svg" and len(paths(root)) == len(frame.drawables)

@@ -7,6 +7,7 @@ from twofold.frame import Drawable, Frame
 from twofold.model import (
     Canvas,
     DeriveSwitches,
+    ExtremeFrame,
     Group,
     KeyDrawing,
     Metadata,
@@ -36,6 +37,6 @@ def save(model: Model, path: str | os.PathLike[str]) -> None:
 
 
 __all__ = [
-    "Canvas", "DeriveSwitches", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
+    "Canvas", "DeriveSwitches", "ExtremeFrame", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
     "Model", "ModelError", "OutputError", "OverlapConstraint", "Region", "RenderError", "Stroke", "Style", "TwofoldError", "ViewError", "VisibilityRule", "load", "save",
 ]

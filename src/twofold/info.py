@@ -38,6 +38,8 @@ class ModelInfo:
     groups: tuple[tuple[str, tuple[str, ...]], ...]
     warnings: tuple[str, ...]
     constraints: tuple[str, ...] = ()
+    extreme_frames: tuple[str, ...] = ()
+    order_source: str = "anchors"
 
     @property
     def mean_drawn_views(self) -> float:
@@ -64,7 +66,9 @@ def model_info(model: Model) -> ModelInfo:
         f"pitch {c.region.points[:, 1].min():g}..{c.region.points[:, 1].max():g}°)"
         for c in model.constraints)
     cycles = tuple(f"at ({y:g}°, {p:g}°) and maybe elsewhere: {w}" for w, (y, p) in constraint_cycles(ev.rules))
-    return ModelInfo(model.metadata.name, tuple(out), groups, tuple(ev.warnings) + cycles, constraints)
+    frames = tuple(f"({f.yaw_deg:g}°, {f.pitch_deg:g}°): {' < '.join(f.order)}" for f in model.extreme_frames)
+    return ModelInfo(model.metadata.name, tuple(out), groups, tuple(ev.warnings) + cycles, constraints, frames,
+                     model.order_source)
 
 
 def format_info(info: ModelInfo, source: str) -> str:
@@ -99,6 +103,11 @@ def format_info(info: ModelInfo, source: str) -> str:
         lines.append("groups:")
         for gid, members in info.groups:
             lines.append(f"  {gid}: {', '.join(members)}")
+    if info.extreme_frames:
+        lines.append("")
+        source = "the paint order comes from them" if info.order_source == "extreme-frames" else "not used for order"
+        lines.append(f"extreme frames ({len(info.extreme_frames)}; {source}), back to front:")
+        lines.extend(f"  {f}" for f in info.extreme_frames)
     if info.constraints:
         lines.append("")
         lines.append(f"overlap constraints ({len(info.constraints)}):")

@@ -2,6 +2,9 @@
 
 1. Depth: strokes are sorted by their anchor's depth (far first); ties keep the model's stroke order.
    Depths are compared to `DEPTH_TIE_PX`, so round-off never decides between strokes at one depth.
+   Or, for a model that takes its order from extreme frames (Di Fiore et al. §3.2.3): the orders of the
+   frames being blended are combined by weighted pairwise votes (`frame_order`), so that between two
+   frames the order is the heavier frame's, and it changes exactly where their weights cross.
 2. Hysteresis: given the previous frame's order (a turntable, an editor session), two strokes whose
    depths differ by no more than the model's band keep their previous relative order, so that turning
    slowly never flickers. Outside the band the depth decides.
@@ -70,12 +73,14 @@ class OrderRules:
     visibility: tuple[tuple[int, bool], ...] = ()
     regions: RegionSet = field(default_factory=lambda: RegionSet([]))  # constraints' regions, then rules'
     hysteresis_px: float = 0.0
+    #: (F, S) rank of each stroke in each extreme frame, when the order comes from extreme frames
+    frame_ranks: NDArray[np.intp] | None = None
 
     @property
     def trivial(self) -> bool:
-        """No constraint, glue or visibility rule: the depth order is the whole story."""
+        """No constraint, glue or visibility rule: the depth (or frame) order is the whole story."""
         return (len(self.above) == 0 and not self.visibility and all(g < 0 for g in self.glued_to)
-                and bool(self.default_visible.all()))
+                and bool(self.default_visible.all()) and self.frame_ranks is None)
 
 
 def _break_cycles(edges: list[tuple[int, int, int]], names: Sequence[str]) -> tuple[list[tuple[int, int, int]], list[str]]:
@@ -94,14 +99,38 @@ def _break_cycles(edges: list[tuple[int, int, int]], names: Sequence[str]) -> tu
         edges = [e for e in edges if e[2] != worst]
 
 
+def frame_order(ranks: NDArray[np.intp], frames: NDArray[np.intp], weights: NDArray[np.float64]) -> list[int]:
+    """Back-to-front order from the extreme frames blended in a view.
+
+    ranks : (F, S) each stroke's place in each frame's order; frames, weights : (K,) the blended frames.
+    Stroke s goes behind stroke t when the frames putting s behind t carry more than half the weight (on
+    an exact tie, the heaviest frame decides); strokes are then sorted by how many others they go behind.
+    With two frames this is exactly the heavier frame's order.
+    """
+    r = ranks[frames]  # (K, S)
+    behind = (r[:, :, None] < r[:, None, :]).astype(np.float64)  # (K, S, S): s behind t in frame k
+    votes = np.tensordot(weights, behind, axes=1)
+    heaviest = r[int(np.argmax(weights))]
+    tie = np.isclose(votes, 0.5) & np.isclose(votes.T, 0.5)
+    wins = (votes > 0.5 + 1e-12) | (tie & (heaviest[:, None] < heaviest[None, :]))
+    score = wins.sum(axis=1)  # how many strokes each one is painted before
+    borda = weights @ r
+    return [int(i) for i in np.lexsort((borda, -score))]
+
+
 def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, rules: OrderRules | None = None,
-                previous: Sequence[int] | None = None) -> tuple[list[int], list[str]]:
+                previous: Sequence[int] | None = None,
+                frame_weights: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None) -> tuple[list[int], list[str]]:
     """The shown strokes of a view, back to front, and the warnings of this view.
 
-    depth : (S,) the anchors' depths in the view; ``previous``: the previous frame's order, if any.
+    depth : (S,) the anchors' depths in the view; ``previous``: the previous frame's order, if any;
+    ``frame_weights``: the extreme frames blended in the view and their weights, for a model whose
+    order comes from extreme frames.
     """
     band = rules.hysteresis_px if rules is not None else 0.0
-    if previous is not None and band > 0:
+    if frame_weights is not None and rules is not None and rules.frame_ranks is not None:
+        order = frame_order(rules.frame_ranks, *frame_weights)
+    elif previous is not None and band > 0:
         order = hysteresis_order(depth, previous, band)
     else:
         order = depth_order(depth).tolist()

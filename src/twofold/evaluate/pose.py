@@ -211,6 +211,10 @@ class Evaluator:
                 by_name.setdefault(s.name, []).append(i)
         self.booleans = BooleanPlan.build({i: s.boolean for i, s in enumerate(strokes) if s.boolean},
                                           self._index, by_name)
+        self._frame_views: ViewWeights | None = None
+        if model.order_source == "extreme-frames":
+            self._frame_views = ViewWeights([np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg]
+                                                       for f in model.extreme_frames])])
         self._outlines = OutlineBatch(self.booleans.operands, self._out_off, [s.closed for s in strokes],
                                       BOOLEAN_SAMPLES_PER_SEGMENT)
         self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)
@@ -256,7 +260,11 @@ class Evaluator:
         before = None
         if previous is not None:
             before = [self._index[sid] for sid in previous.order if sid in self._index]
-        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before)
+        frame_weights = None
+        if self._frame_views is not None:
+            idx, w = self._frame_views.query(yaw_w, pitch)
+            frame_weights = (idx[0], w[0])
+        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights)
         meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
 
         def build() -> tuple[Drawable, ...]:
@@ -354,6 +362,8 @@ def _order_rules(model: Model, strokes: tuple[Stroke, ...], index: dict[str, int
         visibility=tuple((i, r.visible) for i, r in rules),
         regions=regions,
         hysteresis_px=model.depth_hysteresis_px,
+        frame_ranks=(np.array([[list(f.order).index(s.id) for s in strokes] for f in model.extreme_frames],
+                              dtype=np.intp) if model.order_source == "extreme-frames" else None),
     )
 
 

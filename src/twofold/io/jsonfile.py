@@ -29,6 +29,7 @@ from twofold.model.core import (
     DEFAULT_HYSTERESIS_PX,
     Canvas,
     DeriveSwitches,
+    ExtremeFrame,
     Group,
     KeyDrawing,
     Metadata,
@@ -260,6 +261,27 @@ def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Proble
         if loop:
             chain = " -> ".join(repr(strokes[i]["id"]) for i in [*loop, loop[0]])
             out.append((f"/strokes/{loop[0]}/{field_name}", f"{what} form a cycle: {chain}"))
+    frames_seen: dict[tuple[float, float], int] = {}
+    for fi, f in enumerate(doc.get("extreme_frames", [])):
+        where = f"/extreme_frames/{fi}"
+        view = view_key(f["yaw"], f["pitch"])
+        if view in frames_seen:
+            out.append((where, f"a second extreme frame at ({f['yaw']:g}°, {f['pitch']:g}°): "
+                               f"/extreme_frames/{frames_seen[view]} is there already"))
+        frames_seen.setdefault(view, fi)
+        listed: dict[str, int] = {}
+        for oi, sid in enumerate(f["order"]):
+            if sid not in ids:
+                out.append((f"{where}/order/{oi}", f"no stroke has the id {sid!r}"))
+            elif sid in listed:
+                out.append((f"{where}/order/{oi}", f"{sid!r} is listed twice (first at /order/{listed[sid]})"))
+            listed.setdefault(sid, oi)
+        missing = [s["id"] for s in strokes if s["id"] not in listed]
+        if missing:
+            out.append((f"{where}/order", f"the drawing order misses {len(missing)} stroke"
+                                          f"{'s' if len(missing) > 1 else ''}: {', '.join(map(repr, missing))}"))
+    if doc.get("ordering", {}).get("source") == "extreme-frames" and not doc.get("extreme_frames"):
+        out.append(("/ordering/source", "the order comes from extreme frames, but the model has none"))
     for ci, c in enumerate(doc.get("constraints", [])):
         for end in ("above", "below"):
             if c[end] not in ids:
@@ -317,8 +339,12 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     blend = doc.get("interpolation", {}).get("shape", "polar")
     constraints = tuple(OverlapConstraint(c["above"], c["below"], Region(np.array(c["region"], dtype=float)),
                                           c.get("id")) for c in doc.get("constraints", []))
-    hysteresis = float(doc.get("ordering", {}).get("hysteresis", DEFAULT_HYSTERESIS_PX))
-    return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis)
+    ordering = doc.get("ordering", {})
+    hysteresis = float(ordering.get("hysteresis", DEFAULT_HYSTERESIS_PX))
+    frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]))
+                   for f in doc.get("extreme_frames", []))
+    return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
+                 ordering.get("source", "anchors"))
 
 
 def _num(v: float) -> float | int:
@@ -374,13 +400,15 @@ def document_from_model(model: Model) -> dict[str, Any]:
         "canvas": {"width": _num(model.canvas.width), "height": _num(model.canvas.height),
                    "background": model.canvas.background},
         "interpolation": {"shape": model.shape_blend},
-        "ordering": {"hysteresis": _num(model.depth_hysteresis_px)},
+        "ordering": {"hysteresis": _num(model.depth_hysteresis_px), "source": model.order_source},
         "strokes": strokes, "groups": groups,
         "constraints": [
             {**({"id": c.id} if c.id is not None else {}), "above": c.above, "below": c.below,
              "region": _region(c.region)}
             for c in model.constraints
         ],
+        "extreme_frames": [{"yaw": _num(f.yaw_deg), "pitch": _num(f.pitch_deg), "order": list(f.order)}
+                           for f in model.extreme_frames],
     }
 
 

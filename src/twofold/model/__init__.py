@@ -7,6 +7,7 @@ from twofold.model.core import (
     SHAPE_BLENDS,
     Canvas,
     DeriveSwitches,
+    ExtremeFrame,
     Group,
     KeyDrawing,
     Metadata,
@@ -19,7 +20,7 @@ from twofold.model.core import (
 )
 
 __all__ = [
-    "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "Group", "KeyDrawing",
+    "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "ExtremeFrame", "Group", "KeyDrawing",
     "Metadata", "Model", "OverlapConstraint", "Region", "Stroke", "Style", "VisibilityRule",
     "DEFAULT_HYSTERESIS_PX",
 ]

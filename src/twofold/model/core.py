@@ -18,6 +18,7 @@ if TYPE_CHECKING:
 CurveKind = Literal["bezier", "spline"]
 AnchorMode = Literal["auto", "none"]
 ShapeBlend = Literal["polar", "linear"]
+OrderSource = Literal["anchors", "extreme-frames"]
 
 #: see `Model.depth_hysteresis_px`
 DEFAULT_HYSTERESIS_PX = 2.0
@@ -145,6 +146,22 @@ class OverlapConstraint:
 
 
 @dataclass(frozen=True)
+class ExtremeFrame:
+    """A whole-object key view with its drawing order (Di Fiore et al. §3.2.2, the "Sorting Order").
+
+    ``order`` lists every stroke id of the model, back to front, as the artist stacked them in the view
+    (yaw°, pitch°). The shapes in that view are the strokes' own key drawings there.
+    """
+
+    yaw_deg: float
+    pitch_deg: float
+    order: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "order", tuple(self.order))
+
+
+@dataclass(frozen=True)
 class Stroke:
     """One stroke of the cartoon: its style, its curve and its key drawings."""
 
@@ -221,11 +238,16 @@ class Model:
     constraints: tuple[OverlapConstraint, ...] = ()
     #: depth band (pixels) inside which a turntable or editor keeps the previous paint order
     depth_hysteresis_px: float = DEFAULT_HYSTERESIS_PX
+    #: whole-object key views with explicit drawing orders (Di Fiore et al. level 1)
+    extreme_frames: tuple[ExtremeFrame, ...] = ()
+    #: where the paint order comes from: the anchors' depths, or the extreme frames' orders
+    order_source: OrderSource = "anchors"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))
         object.__setattr__(self, "groups", tuple(self.groups))
         object.__setattr__(self, "constraints", tuple(self.constraints))
+        object.__setattr__(self, "extreme_frames", tuple(self.extreme_frames))
 
     def stroke(self, stroke_id: str) -> Stroke:
         for s in self.strokes:

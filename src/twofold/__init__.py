@@ -10,6 +10,7 @@ from twofold.model import (
     ExtremeFrame,
     Group,
     KeyDrawing,
+    KochanekBartels,
     Metadata,
     Model,
     OverlapConstraint,
@@ -37,6 +38,6 @@ def save(model: Model, path: str | os.PathLike[str]) -> None:
 
 
 __all__ = [
-    "Canvas", "DeriveSwitches", "ExtremeFrame", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "Metadata",
+    "Canvas", "DeriveSwitches", "ExtremeFrame", "Drawable", "FileFormatError", "Frame", "Group", "KeyDrawing", "KochanekBartels", "Metadata",
     "Model", "ModelError", "OutputError", "OverlapConstraint", "Region", "RenderError", "Stroke", "Style", "TwofoldError", "ViewError", "VisibilityRule", "load", "save",
 ]

@@ -469,7 +469,7 @@ def test_documents_write_every_field(small_model: Model) -> None:
     doc = document_from_model(small_model)
     a = doc["strokes"][0]
     assert set(a) == {"id", "name", "closed", "curve", "anchor", "style", "derive", "visible", "keys"}
-    assert doc["interpolation"] == {"shape": "linear"}
+    assert doc["interpolation"] == {"shape": "linear", "views": "delaunay", "curve": "linear"}
     assert doc["ordering"] == {"hysteresis": small_model.depth_hysteresis_px, "source": "anchors"}
     assert doc["extreme_frames"] == []
     assert doc["constraints"] == []

@@ -37,6 +37,7 @@ from twofold.evaluate.boolean import BooleanPlan, OutlineBatch, rings_of, rings_
 from twofold.evaluate.ordering import OrderRules, paint_order
 from twofold.evaluate.regions import RegionSet
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
+from twofold.evaluate.grid import GridWeights
 from twofold.evaluate.weights import ViewWeights
 from twofold.frame import Drawable, Frame
 from twofold.io.jsonfile import check_model
@@ -121,7 +122,8 @@ class Evaluator:
         for k in sk:
             stroke_set.append(set_ids.setdefault(tuple(k.views), len(set_ids)))
         view_sets = [np.array(v, dtype=float) for v in set_ids]
-        self.weights = ViewWeights(view_sets)
+        self.weights: ViewWeights | GridWeights = (
+            GridWeights(view_sets, model.cubic) if model.view_interpolation == "grid" else ViewWeights(view_sets))
         self._stroke_set = np.array(stroke_set, dtype=np.intp)
 
         # anchors per layer, then groups share their members' mean
@@ -290,7 +292,7 @@ class Evaluator:
         """
         l0, l1, a = _time_lerp(self.layers, time)
         idx, w = self.weights.query(yaw, pitch)
-        idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)  # (S, 3)
+        idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)  # (S, K)
         slots = self._slot_base[:, None] + idx
         spins = self._spin[l0].take(slots)
         cen = self._cen[l0].take(slots)
@@ -310,7 +312,7 @@ class Evaluator:
             placed = placed + a * (self._placed[l1] - placed)
         depth = anchor @ r[2]
         base = (w * cen).sum(axis=1) + placed @ (r[0] + 1j * r[1])  # (S,) complex
-        coef = w * spin[:, None]  # (S, 3): weight and rotation of each corner's shape
+        coef = w * spin[:, None]  # (S, K): weight and rotation of each corner's shape
 
         # per output control point (M of them), corners along axis 0: gathers with take, which is
         # several times faster than fancy indexing on this hot path
@@ -320,7 +322,10 @@ class Evaluator:
         shape = self._derot[l0].take(corner_rows)
         if a:
             shape = shape + a * (self._derot[l1].take(corner_rows) - shape)
-        out = shape[0] * coef[0] + shape[1] * coef[1] + shape[2] * coef[2] + base.take(ps)
+        if len(shape) == 3:
+            out = shape[0] * coef[0] + shape[1] * coef[1] + shape[2] * coef[2] + base.take(ps)
+        else:
+            out = (shape * coef).sum(axis=0) + base.take(ps)
         if roll:
             out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
         out += self._half

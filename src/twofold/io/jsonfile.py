@@ -32,6 +32,7 @@ from twofold.model.core import (
     ExtremeFrame,
     Group,
     KeyDrawing,
+    KochanekBartels,
     Metadata,
     Model,
     OverlapConstraint,
@@ -280,6 +281,9 @@ def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Proble
         if missing:
             out.append((f"{where}/order", f"the drawing order misses {len(missing)} stroke"
                                           f"{'s' if len(missing) > 1 else ''}: {', '.join(map(repr, missing))}"))
+    interp = doc.get("interpolation", {})
+    if interp.get("curve") == "cubic" and interp.get("views", "delaunay") != "grid":
+        out.append(("/interpolation/curve", "a cubic runs along the axes of the grid scheme: set \"views\": \"grid\""))
     if doc.get("ordering", {}).get("source") == "extreme-frames" and not doc.get("extreme_frames"):
         out.append(("/ordering/source", "the order comes from extreme frames, but the model has none"))
     for ci, c in enumerate(doc.get("constraints", [])):
@@ -336,7 +340,10 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     canvas = Canvas(float(c.get("width", 512.0)), float(c.get("height", 512.0)), c.get("background", "#ffffff"))
     md = doc.get("metadata", {})
     metadata = Metadata(md.get("name"), md.get("author"), md.get("license"), md.get("description"))
-    blend = doc.get("interpolation", {}).get("shape", "polar")
+    interp = doc.get("interpolation", {})
+    blend = interp.get("shape", "polar")
+    cubic = (KochanekBartels(float(interp.get("tension", 0.0)), float(interp.get("continuity", 0.0)),
+                             float(interp.get("bias", 0.0))) if interp.get("curve") == "cubic" else None)
     constraints = tuple(OverlapConstraint(c["above"], c["below"], Region(np.array(c["region"], dtype=float)),
                                           c.get("id")) for c in doc.get("constraints", []))
     ordering = doc.get("ordering", {})
@@ -344,7 +351,7 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]))
                    for f in doc.get("extreme_frames", []))
     return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
-                 ordering.get("source", "anchors"))
+                 ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic)
 
 
 def _num(v: float) -> float | int:
@@ -399,7 +406,10 @@ def document_from_model(model: Model) -> dict[str, Any]:
         "format": FORMAT, "version": VERSION, "metadata": md,
         "canvas": {"width": _num(model.canvas.width), "height": _num(model.canvas.height),
                    "background": model.canvas.background},
-        "interpolation": {"shape": model.shape_blend},
+        "interpolation": {"shape": model.shape_blend, "views": model.view_interpolation,
+                          **({"curve": "cubic", "tension": _num(model.cubic.tension),
+                              "continuity": _num(model.cubic.continuity), "bias": _num(model.cubic.bias)}
+                             if model.cubic is not None else {"curve": "linear"})},
         "ordering": {"hysteresis": _num(model.depth_hysteresis_px), "source": model.order_source},
         "strokes": strokes, "groups": groups,
         "constraints": [

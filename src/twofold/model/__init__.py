@@ -10,6 +10,7 @@ from twofold.model.core import (
     ExtremeFrame,
     Group,
     KeyDrawing,
+    KochanekBartels,
     Metadata,
     Model,
     OverlapConstraint,
@@ -20,7 +21,7 @@ from twofold.model.core import (
 )
 
 __all__ = [
-    "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "ExtremeFrame", "Group", "KeyDrawing",
+    "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "ExtremeFrame", "Group", "KeyDrawing", "KochanekBartels",
     "Metadata", "Model", "OverlapConstraint", "Region", "Stroke", "Style", "VisibilityRule",
     "DEFAULT_HYSTERESIS_PX",
 ]

@@ -19,6 +19,7 @@ CurveKind = Literal["bezier", "spline"]
 AnchorMode = Literal["auto", "none"]
 ShapeBlend = Literal["polar", "linear"]
 OrderSource = Literal["anchors", "extreme-frames"]
+ViewScheme = Literal["delaunay", "grid"]
 
 #: see `Model.depth_hysteresis_px`
 DEFAULT_HYSTERESIS_PX = 2.0
@@ -146,6 +147,15 @@ class OverlapConstraint:
 
 
 @dataclass(frozen=True)
+class KochanekBartels:
+    """Tension, continuity and bias of a cubic through key views along each axis (0, 0, 0: Catmull–Rom-like)."""
+
+    tension: float = 0.0
+    continuity: float = 0.0
+    bias: float = 0.0
+
+
+@dataclass(frozen=True)
 class ExtremeFrame:
     """A whole-object key view with its drawing order (Di Fiore et al. §3.2.2, the "Sorting Order").
 
@@ -242,6 +252,10 @@ class Model:
     extreme_frames: tuple[ExtremeFrame, ...] = ()
     #: where the paint order comes from: the anchors' depths, or the extreme frames' orders
     order_source: OrderSource = "anchors"
+    #: how key views are blended: a Delaunay triangulation (Rivers §5.1) or row by row (Di Fiore §3.2.3)
+    view_interpolation: ViewScheme = "delaunay"
+    #: with ``view_interpolation="grid"``: a cubic through the keys along each axis, or None for linear
+    cubic: KochanekBartels | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))

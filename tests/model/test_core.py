@@ -113,6 +113,6 @@ def test_editing_makes_a_new_value(key: KeyDrawing) -> None:
 
 
 def test_the_vocabularies() -> None:
-    assert set(CURVE_KINDS) == {"bezier", "spline"}
+    assert set(CURVE_KINDS) == {"bezier", "spline", "subdivision"}
     assert set(ANCHOR_MODES) == {"auto", "none"}
     assert set(SHAPE_BLENDS) == {"polar", "linear"}

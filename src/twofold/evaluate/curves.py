@@ -1,8 +1,18 @@
-"""Curve kinds turned into cubic Bézier control polygons, and their centres.
+"""Curve kinds turned into cubic Bézier control polygons.
 
 The interpolating spline is a Catmull–Rom spline through its handles: the tangent at handle i is
 (P[i+1] − P[i−1]) / 2, scaled by (1 − sharpness) so that a sharp handle makes a corner. Open curves use
-one-sided tangents at their ends. Every curve leaves here in the layout of `twofold.frame.Drawable`.
+one-sided tangents at their ends.
+
+The subdivision curve (Di Fiore et al. §3.3) refines its control polygon `SUBDIVISION_LEVELS` times with
+a local tension t in [0, 1] per control point: a vertex moves to (1 − t)·(P[i−1] + 6 P[i] + P[i+1]) / 8
++ t·P[i], a new edge point is (1 − s)·(P[i] + P[i+1]) / 2 + s·(−P[i−1] + 9 P[i] + 9 P[i+1] − P[i+2]) / 16
+with s the mean tension of its ends. Tension 0 everywhere is the approximating cubic B-spline scheme;
+tension 1 everywhere the interpolating four-point scheme, whose curve passes through the control points;
+mixed tensions pull the curve toward some points only. Open curves keep their end points. The refined
+polygon is drawn with straight segments.
+
+Every curve leaves here in the layout of `twofold.frame.Drawable`.
 """
 
 from __future__ import annotations
@@ -70,9 +80,89 @@ def spline_to_bezier(points: NDArray[np.float64], closed: bool,
     return stacked[..., role * n + handle, :]
 
 
+SUBDIVISION_LEVELS = 3
+
+
+def _subdivide_once(n: int, closed: bool, tension: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """One refinement step as a matrix (M, n) and the tension of the M new points."""
+    m = 2 * n if closed else 2 * n - 1
+    step = np.zeros((m, n))
+    new_t = np.zeros(m)
+    idx = lambda i: i % n if closed else min(max(i, 0), n - 1)  # noqa: E731
+    for i in range(n):
+        t = tension[i]
+        row = 2 * i
+        if not closed and i in (0, n - 1):
+            step[row, i] = 1.0  # open curves keep their ends
+        else:
+            step[row, idx(i - 1)] += (1 - t) / 8
+            step[row, i] += (1 - t) * 6 / 8 + t
+            step[row, idx(i + 1)] += (1 - t) / 8
+        new_t[row] = t
+        if closed or i < n - 1:
+            j = (i + 1) % n
+            e = 2 * i + 1
+            s_ = (tension[i] + tension[j]) / 2
+            step[e, i] += (1 - s_) / 2 + s_ * 9 / 16
+            step[e, j] += (1 - s_) / 2 + s_ * 9 / 16
+            if closed or i > 0:
+                step[e, idx(i - 1)] += -s_ / 16
+            else:  # reflect the missing neighbour: 2·P0 − P1
+                step[e, i] += -2 * s_ / 16
+                step[e, j] += s_ / 16
+            if closed or j < n - 1:
+                step[e, idx(j + 1)] += -s_ / 16
+            else:
+                step[e, j] += -2 * s_ / 16
+                step[e, i] += s_ / 16
+            new_t[e] = s_
+    return step, new_t
+
+
+def subdivision_matrix(n: int, closed: bool, tension: NDArray[np.float64] | None = None,
+                       levels: int = SUBDIVISION_LEVELS) -> NDArray[np.float64]:
+    """The refined polygon of ``n`` control points as a matrix (M, n): refined = matrix @ points."""
+    t = np.zeros(n) if tension is None else np.clip(np.asarray(tension, float), 0.0, 1.0)
+    total = np.eye(n)
+    for _ in range(levels):
+        step, t = _subdivide_once(len(t), closed, t)
+        total = step @ total
+    return total
+
+
+def polyline_to_bezier(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """A polygon (..., K, 2) as straight cubic segments in Drawable layout."""
+    nxt = np.roll(points, -1, axis=-2) if closed else points[..., 1:, :]
+    cur = points if closed else points[..., :-1, :]
+    seg = np.stack([cur, cur + (nxt - cur) / 3.0, cur + 2.0 * (nxt - cur) / 3.0], axis=-2)
+    flat = seg.reshape(*seg.shape[:-3], -1, 2)
+    return flat if closed else np.concatenate([flat, points[..., -1:, :]], axis=-2)
+
+
+def subdivision_to_bezier(points: NDArray[np.float64], closed: bool,
+                          tension: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+    """Subdivision control points (..., N, 2) with tensions (..., N) as Bézier control polygons."""
+    pts = np.asarray(points, dtype=np.float64)
+    n = pts.shape[-2]
+    if tension is None or np.ndim(tension) == 1:
+        refined = subdivision_matrix(n, closed, tension) @ pts
+    else:
+        lead = pts.shape[:-2]
+        flat_p = pts.reshape(-1, n, 2)
+        flat_t = np.asarray(tension, float).reshape(-1, n)
+        refined = np.stack([subdivision_matrix(n, closed, t) @ p for p, t in zip(flat_p, flat_t, strict=True)])
+        refined = refined.reshape(*lead, -1, 2)
+    return polyline_to_bezier(refined, closed)
+
+
 def to_bezier(points: NDArray[np.float64], curve: str, closed: bool,
               sharpness: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
-    """Control points of either curve kind (..., N, 2) as Bézier control polygons (..., M, 2)."""
+    """Control points of any curve kind (..., N, 2) as Bézier control polygons (..., M, 2).
+
+    ``sharpness`` (..., N) is the spline's sharpness, or the subdivision curve's tension, per point.
+    """
     if curve == "spline":
         return spline_to_bezier(points, closed, sharpness)
+    if curve == "subdivision":
+        return subdivision_to_bezier(points, closed, sharpness)
     return np.asarray(points, dtype=np.float64)

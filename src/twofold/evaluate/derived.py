@@ -37,7 +37,8 @@ class EffectiveKey:
     """A key used for blending, drawn or derived; ``drawn_index`` is the drawn key it comes from.
 
     points : (N, 2) float, in the order aligned to the stroke's reference key
-    sharpness : (N,) float in [0, 1]
+    sharpness : (N,) float in [0, 1], the curve's per-point parameter: a spline's sharpness, a subdivision
+        curve's tension
     """
 
     yaw_deg: float
@@ -72,7 +73,7 @@ def effective_keys(stroke: Stroke, pole_step_deg: float = POLE_COPY_STEP_DEG) ->
     for i, drawn in enumerate(stroke.keys):
         _add(keys, seen, EffectiveKey(float(wrap_yaw(drawn.yaw_deg)), float(drawn.pitch_deg), float(drawn.time),
                                       np.asarray(drawn.points, dtype=float),
-                                      np.asarray(drawn.sharp, dtype=float), "drawn", i))
+                                      drawn.shape_parameter(stroke.curve), "drawn", i))
     if stroke.derive.symmetric:
         for k in list(keys):
             y = float(k.yaw_deg)

@@ -346,7 +346,7 @@ def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
             continue
         src = by_id[s.mirror_of]
         keys = tuple(KeyDrawing(float(wrap_yaw_scalar(-k.yaw_deg)), k.pitch_deg, k.points * np.array([-1.0, 1.0]),
-                                k.time, k.sharp) for k in src.keys)
+                                k.time, k.sharp, k.tension) for k in src.keys)
         out.append(dataclasses.replace(s, keys=keys, closed=src.closed, curve=src.curve, derive=src.derive))
     return tuple(out)
 

@@ -157,7 +157,7 @@ def _point_count_problem(curve: str, closed: bool, n: int) -> str | None:
     if curve == "bezier" and not bezier_point_count_ok(n, closed):
         shape = "3k (closed)" if closed else "3k + 1 (open)"
         return f"{n} points, but a {'closed' if closed else 'open'} Bézier stroke needs {shape} control points"
-    if curve == "spline" and n < min_spline_points(closed):
+    if curve in ("spline", "subdivision") and n < min_spline_points(closed):
         return f"{n} points, but a {'closed' if closed else 'open'} spline needs at least {min_spline_points(closed)}"
     return None
 
@@ -195,6 +195,8 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                     out.append((f"{where}/points", msg))
             if "sharp" in k and len(k["sharp"]) != n:
                 out.append((f"{where}/sharp", f"{len(k['sharp'])} flags, but the key has {n} points"))
+            if "tension" in k and len(k["tension"]) != n:
+                out.append((f"{where}/tension", f"{len(k['tension'])} tensions, but the key has {n} points"))
             slot = (*view_key(k["yaw"], k["pitch"]), float(k.get("time", 0.0)))
             if slot in slots:
                 out.append((where, f"a second drawn key at view ({k['yaw']:g}°, {k['pitch']:g}°) and time "
@@ -325,7 +327,8 @@ def model_from_document(doc: dict[str, Any]) -> Model:
                                 symmetric=d.get("symmetric", False))
         keys = tuple(
             KeyDrawing(float(k["yaw"]), float(k["pitch"]), np.array(k["points"], dtype=float),
-                       float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None)
+                       float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None,
+                       np.array(k["tension"], dtype=float) if "tension" in k else None)
             for k in s.get("keys", [])
         )
         rules = tuple(VisibilityRule(bool(r["visible"]), Region(np.array(r["region"], dtype=float)))
@@ -391,6 +394,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
                                   "points": [[_num(x), _num(y)] for x, y in k.points]}
             if k.sharp is not None and k.sharp.any():
                 kd["sharp"] = [bool(b) for b in k.sharp]
+            if k.tension is not None:
+                kd["tension"] = [_num(t) for t in k.tension]
             keys.append(kd)
         if keys or s.mirror_of is None:
             entry["keys"] = keys

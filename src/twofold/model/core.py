@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 if TYPE_CHECKING:
     from twofold.frame import Frame
 
-CurveKind = Literal["bezier", "spline"]
+CurveKind = Literal["bezier", "spline", "subdivision"]
 AnchorMode = Literal["auto", "none"]
 ShapeBlend = Literal["polar", "linear"]
 OrderSource = Literal["anchors", "extreme-frames"]
@@ -24,7 +24,7 @@ ViewScheme = Literal["delaunay", "grid"]
 #: see `Model.depth_hysteresis_px`
 DEFAULT_HYSTERESIS_PX = 2.0
 
-CURVE_KINDS: tuple[str, ...] = ("bezier", "spline")
+CURVE_KINDS: tuple[str, ...] = ("bezier", "spline", "subdivision")
 ANCHOR_MODES: tuple[str, ...] = ("auto", "none")
 SHAPE_BLENDS: tuple[str, ...] = ("polar", "linear")
 
@@ -65,8 +65,12 @@ class KeyDrawing:
         For ``bezier`` strokes the SVG layout: P0, then (C1, C2, P) per segment; a closed curve omits the
         final repetition of P0, so it has 3k points, an open one 3k + 1.
         For ``spline`` strokes: the on-curve handles.
+        For ``subdivision`` strokes: the control polygon that is refined.
     sharp : (N,) bool
         Per handle of a ``spline`` stroke: a sharp corner instead of a smooth pass. Ignored for ``bezier``.
+    tension : (N,) float in [0, 1]
+        Per control point of a ``subdivision`` stroke: 0 approximates the point (cubic B-spline), 1 makes
+        the curve pass through it (four-point scheme). None is all 0.
     """
 
     yaw_deg: float
@@ -74,6 +78,7 @@ class KeyDrawing:
     points: NDArray[np.float64]
     time: float = 0.0
     sharp: NDArray[np.bool_] | None = None
+    tension: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _frozen_array(self.points, np.float64, 2))
@@ -81,6 +86,14 @@ class KeyDrawing:
         if sharp is None:
             sharp = np.zeros(len(self.points), dtype=bool)
         object.__setattr__(self, "sharp", _frozen_array(sharp, np.bool_, 1))
+        if self.tension is not None:
+            object.__setattr__(self, "tension", _frozen_array(self.tension, np.float64, 1))
+
+    def shape_parameter(self, curve: str) -> NDArray[np.float64]:
+        """The per-point float the curve kind uses: sharpness (spline), tension (subdivision), else 0."""
+        if curve == "subdivision":
+            return np.zeros(len(self.points)) if self.tension is None else np.asarray(self.tension, float)
+        return np.asarray(self.sharp, dtype=float)
 
     @property
     def view(self) -> tuple[float, float]:
@@ -96,6 +109,8 @@ class KeyDrawing:
             and self.points.shape == other.points.shape
             and bool(np.array_equal(self.points, other.points))
             and bool(np.array_equal(np.asarray(self.sharp), np.asarray(other.sharp)))
+            and (self.tension is None) == (other.tension is None)
+            and (self.tension is None or bool(np.array_equal(self.tension, other.tension)))
         )
 
     __hash__ = None  # type: ignore[assignment]

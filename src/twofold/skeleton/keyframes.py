@@ -1,0 +1,186 @@
+"""Keyframed bone rotations: per bone, keys (time, rotation) interpolated by slerp or squad.
+
+The animator orients bones in time (Di Fiore et al. §3.2.4: "specification of key frames by the
+animator, now by orienting skeleton bones in time"). A `BoneTrack` holds one bone's keys, strictly
+increasing in time; before the first key and after the last the rotation holds still. Between keys:
+
+- ``"slerp"``: constant angular speed along the shorter arc between neighbouring keys;
+- ``"squad"``: Shoemake's spherical quadrangle through the same keys, with a continuous tangent across
+  evenly spaced keys (smooth), see `twofold.skeleton.quaternions.squad`.
+
+Neighbouring keys are taken on one hemisphere (q and −q are one rotation), so the interpolation always
+turns the shorter way; a turn of more than 180° between two keys needs a key in between.
+
+`AnimationSampler` compiles an animation against a skeleton into padded arrays once; its `rotations`
+samples every bone at a time in a handful of vectorised operations, giving the (B, 4) array that
+`twofold.skeleton.kinematics.pose_skeleton` takes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from twofold.errors import ModelError
+from twofold.skeleton.bones import Skeleton
+from twofold.skeleton.kinematics import SkeletonRig, rig_for
+from twofold.skeleton.quaternions import align_signs, quat_normalize, slerp, squad, squad_controls
+
+RotationInterpolation = Literal["slerp", "squad"]
+ROTATION_INTERPOLATIONS: tuple[str, ...] = ("slerp", "squad")
+
+
+@dataclass(frozen=True, eq=False)
+class RotationKey:
+    """A bone's pose rotation at one time. rotation : (4,) float, a quaternion (w, x, y, z)."""
+
+    time: float
+    rotation: NDArray[np.float64]
+
+    def __post_init__(self) -> None:
+        arr = np.array(self.rotation, dtype=np.float64).reshape(-1)
+        arr.setflags(write=False)
+        object.__setattr__(self, "rotation", arr)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, RotationKey):
+            return NotImplemented
+        return self.time == other.time and bool(np.array_equal(self.rotation, other.rotation))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class BoneTrack:
+    """The keys of one bone's pose rotation, in increasing time."""
+
+    bone: str
+    keys: tuple[RotationKey, ...]
+    interpolation: RotationInterpolation = "slerp"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "keys", tuple(self.keys))
+
+
+@dataclass(frozen=True)
+class SkeletonAnimation:
+    """Keyframed pose rotations of some bones of a skeleton; bones without a track stay at rest."""
+
+    tracks: tuple[BoneTrack, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "tracks", tuple(self.tracks))
+
+
+def _track_problems(k: int, track: BoneTrack, rig: SkeletonRig, seen: dict[str, int]) -> list[tuple[str, str]]:
+    place = f"/tracks/{k}"
+    problems = []
+    if track.bone not in rig.index:
+        problems.append((f"{place}/bone", f"track of bone \"{track.bone}\": no such bone in the skeleton"))
+    elif track.bone in seen:
+        problems.append((f"{place}/bone", f"track of bone \"{track.bone}\": track {seen[track.bone]} animates it too"))
+    else:
+        seen[track.bone] = k
+    if track.interpolation not in ROTATION_INTERPOLATIONS:
+        problems.append((f"{place}/interpolation", f"track of bone \"{track.bone}\": interpolation must be one of "
+                                                   f"{', '.join(ROTATION_INTERPOLATIONS)}, got {track.interpolation!r}"))
+    if not track.keys:
+        problems.append((f"{place}/keys", f"track of bone \"{track.bone}\": needs at least one key"))
+    previous = -math.inf
+    for j, key in enumerate(track.keys):
+        where = f"{place}/keys/{j}"
+        if not (isinstance(key.time, int | float) and math.isfinite(key.time)):
+            problems.append((f"{where}/time", f"track of bone \"{track.bone}\", key {j}: time must be finite, got {key.time!r}"))
+            continue
+        q = key.rotation
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or float(np.linalg.norm(q)) < 1e-12:
+            problems.append((f"{where}/rotation", f"track of bone \"{track.bone}\", key {j}: rotation must be a "
+                                                  f"non-zero finite quaternion (w, x, y, z), got {q.tolist()}"))
+        if key.time <= previous:
+            problems.append((f"{where}/time", f"track of bone \"{track.bone}\", key {j}: time {key.time} is not after "
+                                              f"the previous key's {previous}"))
+        previous = float(key.time)
+    return problems
+
+
+class AnimationSampler:
+    """An animation compiled against a skeleton: samples all bones' pose rotations at a time.
+
+    Raises `ModelError` for a track of an unknown bone, two tracks of one bone, an empty track, keys out
+    of time order or a bad quaternion, each naming the bone and key.
+    """
+
+    def __init__(self, skeleton: Skeleton | SkeletonRig, animation: SkeletonAnimation) -> None:
+        rig = rig_for(skeleton)
+        problems: list[tuple[str, str]] = []
+        seen: dict[str, int] = {}
+        for k, track in enumerate(animation.tracks):
+            problems += _track_problems(k, track, rig, seen)
+        if problems:
+            raise ModelError(problems)
+        self.n_bones = rig.n_bones
+        tracks = animation.tracks
+        n_keys = max((len(t.keys) for t in tracks), default=1)
+        m = len(tracks)
+        #: (T,) the bone index of each track
+        self.bones = np.array([rig.index[t.bone] for t in tracks], dtype=np.intp)
+        #: (T, K) key times, padded with +inf so that counting keys at or before a time finds the segment
+        self.times = np.full((m, n_keys), np.inf)
+        #: (T, K, 4) sign-aligned key rotations and squad control points, padded by repeating the last key
+        self.keys = np.zeros((m, n_keys, 4))
+        self.controls = np.zeros((m, n_keys, 4))
+        self.count = np.array([len(t.keys) for t in tracks], dtype=np.intp)
+        for k, t in enumerate(tracks):
+            q = align_signs(quat_normalize(np.stack([key.rotation for key in t.keys])))
+            c = squad_controls(q) if t.interpolation == "squad" else q
+            n = len(q)
+            self.times[k, :n] = [key.time for key in t.keys]
+            self.keys[k, :n], self.keys[k, n:] = q, q[-1]
+            self.controls[k, :n], self.controls[k, n:] = c, c[-1]
+        self.squad = np.array([t.interpolation == "squad" for t in tracks], dtype=bool)
+        self._rows = np.arange(m)
+        self._rest = np.tile([1.0, 0.0, 0.0, 0.0], (self.n_bones, 1))
+
+    def rotations(self, time: float) -> NDArray[np.float64]:
+        """Every bone's pose rotation at ``time``: (B, 4) unit quaternions in skeleton order."""
+        out = self._rest.copy()
+        if len(self.bones) == 0:
+            return out
+        after = np.count_nonzero(self.times <= time, axis=1)
+        i0 = np.clip(after - 1, 0, self.count - 1)
+        i1 = np.minimum(i0 + 1, self.count - 1)
+        t0 = self.times[self._rows, i0]
+        t1 = self.times[self._rows, i1]
+        span = np.where(i1 > i0, t1 - t0, 1.0)
+        u = np.where(i1 > i0, np.clip((time - t0) / span, 0.0, 1.0), 0.0)
+        q0, q1 = self.keys[self._rows, i0], self.keys[self._rows, i1]
+        q = slerp(q0, q1, u)
+        if self.squad.any():
+            s = self.squad
+            q[s] = squad(q0[s], q1[s], self.controls[s, i0[s]], self.controls[s, i1[s]], u[s])
+        out[self.bones] = q
+        return out
+
+
+def interpolate_keys(times: ArrayLike, rotations: ArrayLike, time: float,
+                     interpolation: RotationInterpolation = "slerp") -> NDArray[np.float64]:
+    """One track's rotation at ``time``: times (K,) increasing, rotations (K, 4) -> (4,).
+
+    The same rule as `AnimationSampler`, for one track without a skeleton.
+    """
+    t = np.asarray(times, dtype=np.float64)
+    q = align_signs(quat_normalize(rotations))
+    k = int(np.searchsorted(t, time, side="right")) - 1
+    if k < 0:
+        return q[0]
+    if k >= len(t) - 1:
+        return q[-1]
+    u = (time - t[k]) / (t[k + 1] - t[k])
+    if interpolation == "squad":
+        c = squad_controls(q)
+        return squad(q[k], q[k + 1], c[k], c[k + 1], u)
+    return slerp(q[k], q[k + 1], u)

@@ -40,6 +40,10 @@ class Drawable:
     subpaths: tuple[int, ...] = ()
     #: "nonzero", or "evenodd" for results of Boolean expressions, whose holes are rings
     fill_rule: str = "nonzero"
+    #: a line of varying width: its filled outline (Bézier layout, closed rings, even–odd), painted in the
+    #: stroke colour instead of stroking the path; ``line_subpaths`` are where further rings start
+    line_outline: NDArray[np.float64] | None = None
+    line_subpaths: tuple[int, ...] = ()
 
     def parts(self) -> list[NDArray[np.float64]]:
         """The control polygons of each subpath, each in the layout above."""

@@ -48,6 +48,8 @@ class EffectiveKey:
     sharpness: NDArray[np.float64]
     source: KeySource
     drawn_index: int
+    #: (N,) line widths per point, when the stroke's keys give them
+    widths: NDArray[np.float64] | None = None
 
     @property
     def view(self) -> tuple[float, float]:
@@ -56,7 +58,7 @@ class EffectiveKey:
 
 def _mirror(k: EffectiveKey, yaw: float, pitch: float, source: KeySource) -> EffectiveKey:
     pts = k.points * np.array([-1.0, 1.0])
-    return EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, pts, k.sharpness, source, k.drawn_index)
+    return EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, pts, k.sharpness, source, k.drawn_index, k.widths)
 
 
 def _add(keys: list[EffectiveKey], seen: set[tuple[float, float, float]], key: EffectiveKey) -> None:
@@ -73,7 +75,8 @@ def effective_keys(stroke: Stroke, pole_step_deg: float = POLE_COPY_STEP_DEG) ->
     for i, drawn in enumerate(stroke.keys):
         _add(keys, seen, EffectiveKey(float(wrap_yaw(drawn.yaw_deg)), float(drawn.pitch_deg), float(drawn.time),
                                       np.asarray(drawn.points, dtype=float),
-                                      drawn.shape_parameter(stroke.curve), "drawn", i))
+                                      drawn.shape_parameter(stroke.curve), "drawn", i,
+                                      None if drawn.widths is None else np.asarray(drawn.widths, float)))
     if stroke.derive.symmetric:
         for k in list(keys):
             y = float(k.yaw_deg)
@@ -100,7 +103,7 @@ def align_keys(keys: list[EffectiveKey], stroke: Stroke,
     for k in (keys if reference is not None else keys[1:]):
         order = best_order(ref, k.points, stroke.closed, step, drawn=k.source == "drawn")
         out.append(EffectiveKey(k.yaw_deg, k.pitch_deg, k.time, k.points[order], k.sharpness[order],
-                                k.source, k.drawn_index))
+                                k.source, k.drawn_index, None if k.widths is None else k.widths[order]))
     return out
 
 
@@ -124,5 +127,5 @@ def pole_copies(keys: list[EffectiveKey], step_deg: float) -> list[EffectiveKey]
                     continue
                 m = rot2(np.radians(pole_image_rotation_deg(pitch, float(d))))
                 out.append(EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, k.points @ m.T, k.sharpness,
-                                        "pole", k.drawn_index))
+                                        "pole", k.drawn_index, k.widths))
     return out

@@ -35,6 +35,7 @@ from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys
 from twofold.evaluate.boolean import BooleanPlan, OutlineBatch, rings_of, rings_to_bezier
 from twofold.evaluate.ordering import OrderRules, paint_order
+from twofold.evaluate.outline import width_outline
 from twofold.evaluate.regions import RegionSet
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
 from twofold.evaluate.grid import GridWeights
@@ -85,6 +86,8 @@ class StrokeKeys:
         n_v, n_l = len(self.views), len(layers)
         self.points = np.zeros((n_l, n_v, self.n_points, 2))
         self.sharpness = np.zeros((n_l, n_v, self.n_points))
+        self.has_widths = keys[0].widths is not None
+        self.widths = np.zeros((n_l, n_v, self.n_points))
         #: views whose keys are distinct 3D lines for the anchor: drawn and symmetric ones
         self.line_views = np.zeros(n_v, dtype=bool)
         for v, view in enumerate(self.views):
@@ -95,6 +98,10 @@ class StrokeKeys:
                 lo, hi, a = _time_lerp(times, float(t))
                 self.points[li, v] = (1 - a) * ks[lo].points + a * ks[hi].points
                 self.sharpness[li, v] = (1 - a) * ks[lo].sharpness + a * ks[hi].sharpness
+                if self.has_widths:
+                    w_lo, w_hi = ks[lo].widths, ks[hi].widths
+                    assert w_lo is not None and w_hi is not None
+                    self.widths[li, v] = (1 - a) * w_lo + a * w_hi
         #: control points per key in Bézier form
         self.n_out = to_bezier(np.zeros((self.n_points, 2)), stroke.curve, stroke.closed).shape[0]
         self.reference = keys[0].points - keys[0].points.mean(axis=0)
@@ -162,7 +169,7 @@ class Evaluator:
         # per slot (stroke, view): centre offset, rotation, de-rotated shape, per layer
         polar = model.shape_blend == "polar"
         slot_base, pt_slot_base, n_slots, n_slot_pts = [], [], 0, 0
-        cen_l, th_l, d_l = [], [], []
+        cen_l, th_l, d_l, wid_l = [], [], [], []
         for i, k in enumerate(sk):
             slot_base.append(n_slots)
             pt_slot_base.append(n_slot_pts)
@@ -190,11 +197,16 @@ class Evaluator:
             cen_l.append(centre)
             th_l.append(theta)
             d_l.append(derot.reshape(n_l, -1, 2))
+            # widths follow the curve like a coordinate of it: the same linear conversion to Bézier form
+            as_points = np.stack([k.widths, np.zeros_like(k.widths)], axis=-1)
+            wid_l.append(to_bezier(as_points, k.stroke.curve, k.stroke.closed, k.sharpness)[..., 0].reshape(n_l, -1))
         self._slot_base = np.array(slot_base, dtype=np.intp)
         self._cen = _as_complex(np.concatenate(cen_l, axis=1) if cen_l else np.zeros((n_l, 0, 2)))
         theta_all = np.concatenate(th_l, axis=1) if th_l else np.zeros((n_l, 0))
         self._spin = np.exp(1j * theta_all)  # each key's rotation as a unit complex number
         self._derot = _as_complex(np.concatenate(d_l, axis=1) if d_l else np.zeros((n_l, 0, 2)))
+        self._has_widths = [k.has_widths for k in sk]
+        self._widths = np.concatenate(wid_l, axis=1) if any(self._has_widths) else None
 
         # per output control point: its stroke, and where its slot rows start
         n_out = np.array([k.n_out for k in sk], dtype=np.intp)
@@ -258,7 +270,7 @@ class Evaluator:
         yaw_w = wrap_yaw_scalar(float(yaw))
         if self.n_strokes == 0:
             return Frame(canvas.width, canvas.height, canvas.background, (), yaw_w, pitch, roll, time)
-        points, depth = self.pose_arrays(yaw_w, pitch, roll, time)
+        points, depth, widths = self._posed(yaw_w, pitch, roll, time)
         before = None
         if previous is not None:
             before = [self._index[sid] for sid in previous.order if sid in self._index]
@@ -268,6 +280,7 @@ class Evaluator:
             frame_weights = (idx[0], w[0])
         order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights)
         meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
+        has_widths = self._has_widths
 
         def build() -> tuple[Drawable, ...]:
             results = booleans.results(outlines.polygons(points)) if booleans.trees else {}
@@ -279,14 +292,25 @@ class Evaluator:
                     if len(ring_points):
                         out.append(Drawable(sid, ring_points, True, style, float(depth[i]), name, starts, "evenodd"))
                     continue
-                out.append(Drawable(sid, points[off[i]:off[i + 1]], closed, style, float(depth[i]), name))
+                pts = points[off[i]:off[i + 1]]
+                line: tuple[NDArray[np.float64], tuple[int, ...]] | None = None
+                if widths is not None and has_widths[i]:
+                    line = width_outline(pts, widths[off[i]:off[i + 1]], closed, style.ends)
+                out.append(Drawable(sid, pts, closed, style, float(depth[i]), name,
+                                    line_outline=None if line is None else line[0],
+                                    line_subpaths=() if line is None else line[1]))
             return tuple(out)
 
         return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
                      tuple(warnings), _lazy=build, _order=tuple(meta[i][0] for i in order))
 
     def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
-        """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,).
+        """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,)."""
+        points, depth, _ = self._posed(yaw, pitch, roll, time)
+        return points, depth
+
+    def _posed(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray, NDArray | None]:
+        """`pose_arrays`, and the line widths per control point (M,) when some stroke has them.
 
         Points are complex numbers (x + iy) inside, so that a rotation is one multiplication.
         """
@@ -329,7 +353,14 @@ class Evaluator:
         if roll:
             out *= complex(math.cos(math.radians(roll)), math.sin(math.radians(roll)))
         out += self._half
-        return out.view(np.float64).reshape(-1, 2), depth
+        widths = None
+        if self._widths is not None:
+            wp = w.T.take(ps, axis=1)
+            widths = self._widths[l0].take(corner_rows)
+            if a:
+                widths = widths + a * (self._widths[l1].take(corner_rows) - widths)
+            widths = (wp * widths).sum(axis=0)
+        return out.view(np.float64).reshape(-1, 2), depth, widths
 
 
 def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
@@ -346,7 +377,7 @@ def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
             continue
         src = by_id[s.mirror_of]
         keys = tuple(KeyDrawing(float(wrap_yaw_scalar(-k.yaw_deg)), k.pitch_deg, k.points * np.array([-1.0, 1.0]),
-                                k.time, k.sharp, k.tension) for k in src.keys)
+                                k.time, k.sharp, k.tension, k.widths) for k in src.keys)
         out.append(dataclasses.replace(s, keys=keys, closed=src.closed, curve=src.curve, derive=src.derive))
     return tuple(out)
 

@@ -197,6 +197,11 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                 out.append((f"{where}/sharp", f"{len(k['sharp'])} flags, but the key has {n} points"))
             if "tension" in k and len(k["tension"]) != n:
                 out.append((f"{where}/tension", f"{len(k['tension'])} tensions, but the key has {n} points"))
+            if "widths" in k and len(k["widths"]) != n:
+                out.append((f"{where}/widths", f"{len(k['widths'])} widths, but the key has {n} points"))
+            if ("widths" in k) != ("widths" in keys[0]):
+                out.append((f"{where}/widths", "either every key of a stroke gives widths or none does "
+                                               f"(key 0 {'does' if 'widths' in keys[0] else 'does not'})"))
             slot = (*view_key(k["yaw"], k["pitch"]), float(k.get("time", 0.0)))
             if slot in slots:
                 out.append((where, f"a second drawn key at view ({k['yaw']:g}°, {k['pitch']:g}°) and time "
@@ -321,14 +326,16 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     for s in doc.get("strokes", []):
         st = s.get("style", {})
         style = Style(fill=st.get("fill"), stroke=st.get("stroke", "#000000"),
-                      stroke_width=float(st.get("width", 2.0)), opacity=float(st.get("opacity", 1.0)))
+                      stroke_width=float(st.get("width", 2.0)), opacity=float(st.get("opacity", 1.0)),
+                      ends=st.get("ends", "round"))
         d = s.get("derive", {})
         derive = DeriveSwitches(reverse=d.get("reverse", True), poles=d.get("poles", True),
                                 symmetric=d.get("symmetric", False))
         keys = tuple(
             KeyDrawing(float(k["yaw"]), float(k["pitch"]), np.array(k["points"], dtype=float),
                        float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None,
-                       np.array(k["tension"], dtype=float) if "tension" in k else None)
+                       np.array(k["tension"], dtype=float) if "tension" in k else None,
+                       np.array(k["widths"], dtype=float) if "widths" in k else None)
             for k in s.get("keys", [])
         )
         rules = tuple(VisibilityRule(bool(r["visible"]), Region(np.array(r["region"], dtype=float)))
@@ -379,7 +386,7 @@ def document_from_model(model: Model) -> dict[str, Any]:
         entry.update({
             "closed": s.closed, "curve": s.curve, "anchor": s.anchor,
             "style": {"fill": s.style.fill, "stroke": s.style.stroke, "width": _num(s.style.stroke_width),
-                      "opacity": _num(s.style.opacity)},
+                      "opacity": _num(s.style.opacity), "ends": s.style.ends},
             "derive": {"reverse": s.derive.reverse, "poles": s.derive.poles, "symmetric": s.derive.symmetric},
         })
         for field_name in ("boolean", "same_depth_as", "mirror_of"):
@@ -396,6 +403,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
                 kd["sharp"] = [bool(b) for b in k.sharp]
             if k.tension is not None:
                 kd["tension"] = [_num(t) for t in k.tension]
+            if k.widths is not None:
+                kd["widths"] = [_num(t) for t in k.widths]
             keys.append(kd)
         if keys or s.mirror_of is None:
             entry["keys"] = keys

@@ -45,6 +45,8 @@ class Style:
     stroke: str | None = "#000000"
     stroke_width: float = 2.0
     opacity: float = 1.0
+    #: the ends of a line whose keys give widths per point: "round" or "sharp" (a point)
+    ends: str = "round"
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,9 @@ class KeyDrawing:
     tension : (N,) float in [0, 1]
         Per control point of a ``subdivision`` stroke: 0 approximates the point (cubic B-spline), 1 makes
         the curve pass through it (four-point scheme). None is all 0.
+    widths : (N,) float ≥ 0
+        Line thickness at each control point (pixels): the line is drawn as a filled outline whose width
+        varies along the curve, instead of with the style's constant ``stroke_width``. None: constant.
     """
 
     yaw_deg: float
@@ -79,6 +84,7 @@ class KeyDrawing:
     time: float = 0.0
     sharp: NDArray[np.bool_] | None = None
     tension: NDArray[np.float64] | None = None
+    widths: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _frozen_array(self.points, np.float64, 2))
@@ -88,6 +94,8 @@ class KeyDrawing:
         object.__setattr__(self, "sharp", _frozen_array(sharp, np.bool_, 1))
         if self.tension is not None:
             object.__setattr__(self, "tension", _frozen_array(self.tension, np.float64, 1))
+        if self.widths is not None:
+            object.__setattr__(self, "widths", _frozen_array(self.widths, np.float64, 1))
 
     def shape_parameter(self, curve: str) -> NDArray[np.float64]:
         """The per-point float the curve kind uses: sharpness (spline), tension (subdivision), else 0."""
@@ -110,7 +118,9 @@ class KeyDrawing:
             and bool(np.array_equal(self.points, other.points))
             and bool(np.array_equal(np.asarray(self.sharp), np.asarray(other.sharp)))
             and (self.tension is None) == (other.tension is None)
-            and (self.tension is None or bool(np.array_equal(self.tension, other.tension)))
+            and (self.tension is None or bool(np.array_equal(self.tension, np.asarray(other.tension))))
+            and (self.widths is None) == (other.widths is None)
+            and (self.widths is None or bool(np.array_equal(self.widths, np.asarray(other.widths))))
         )
 
     __hash__ = None  # type: ignore[assignment]

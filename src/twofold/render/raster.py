@@ -119,6 +119,22 @@ def _skia_target(skia: Any, width: int, height: int) -> tuple[Any, Any, Any]:
     return hit
 
 
+def _skia_path(Path: Any, parts: list[list[float]], closed: bool, evenodd: bool, skia: Any) -> Any:
+    """A skia path of flattened Bézier control polygons (Drawable layout), one subpath each."""
+    path = Path()
+    if evenodd:
+        path.setFillType(skia.PathFillType.kEvenOdd)
+    for flat in parts:
+        path.moveTo(flat[0], flat[1])
+        end = len(flat) - 4 if closed else len(flat)
+        for i in range(2, end, 6):
+            path.cubicTo(flat[i], flat[i + 1], flat[i + 2], flat[i + 3], flat[i + 4], flat[i + 5])
+        if closed:
+            path.cubicTo(flat[-4], flat[-3], flat[-2], flat[-1], flat[0], flat[1])
+            path.close()
+    return path
+
+
 def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> NDArray[np.uint8]:
     skia: Any = _skia
     surface, canvas, read_info = _skia_target(skia, width, height)
@@ -143,17 +159,12 @@ def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> N
             fill, stroke, opacity = st.fill, st.stroke, st.opacity
             if opacity <= 0.0 or (fill is None and stroke is None):
                 continue
-            path = Path()
-            if d.fill_rule == "evenodd":
-                path.setFillType(skia.PathFillType.kEvenOdd)
-            for flat in parts:
-                path.moveTo(flat[0], flat[1])
-                end = len(flat) - 4 if d.closed else len(flat)
-                for i in range(2, end, 6):
-                    path.cubicTo(flat[i], flat[i + 1], flat[i + 2], flat[i + 3], flat[i + 4], flat[i + 5])
-                if d.closed:
-                    path.cubicTo(flat[-4], flat[-3], flat[-2], flat[-1], flat[0], flat[1])
-                    path.close()
+            path = _skia_path(Path, parts, d.closed, d.fill_rule == "evenodd", skia)
+            line = None
+            if d.line_outline is not None and stroke is not None:
+                rings = Drawable(d.stroke_id, d.line_outline, True, d.style, d.depth, subpaths=d.line_subpaths)
+                line = _skia_path(Path, [check_points(Drawable(d.stroke_id, r, True, d.style, d.depth))
+                                         for r in rings.parts()], True, True, skia)
             # SVG's `opacity` is group opacity: where fill and stroke overlap, the stroke must not show
             # the fill through it, so both go through one layer; otherwise alpha alone is exact.
             layer = opacity < 1.0 and fill is not None and stroke is not None
@@ -163,7 +174,10 @@ def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> N
             if fill is not None:
                 fill_paint.setColor4f(Color4f(fill[0], fill[1], fill[2], fill[3] * alpha))
                 canvas.drawPath(path, fill_paint)
-            if stroke is not None:
+            if line is not None and stroke is not None:  # a line of varying width is its filled outline
+                fill_paint.setColor4f(Color4f(stroke[0], stroke[1], stroke[2], stroke[3] * alpha))
+                canvas.drawPath(line, fill_paint)
+            elif stroke is not None:
                 stroke_paint.setColor4f(Color4f(stroke[0], stroke[1], stroke[2], stroke[3] * alpha))
                 stroke_paint.setStrokeWidth(st.stroke_width)
                 canvas.drawPath(path, stroke_paint)

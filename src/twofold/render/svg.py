@@ -166,6 +166,9 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
     # styles are shared objects within a frame; an identity lookup is cheaper than hashing a Style
     local_styles: dict[int, str] = {}
     for d in drawables:
+        if d.line_outline is not None:
+            out.append(_outlined_line(d, used, id_prefix))
+            continue
         if d.subpaths:
             out.append(_compound_path(d, used, id_prefix))
             continue
@@ -187,8 +190,8 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
             out.append(template % (safe, data, *flat, style))
 
 
-def _compound_path(d: Drawable, used: set[str], id_prefix: str) -> str:
-    """The ``<path>`` of a drawable with several subpaths (a Boolean result): rare, so plainly built."""
+def _path_data(d: Drawable) -> str:
+    """The ``d`` attribute of a drawable's subpaths, plainly built (compound paths are rare)."""
     bodies = []
     for part in d.parts():
         flat = check_points(Drawable(d.stroke_id, part, d.closed, d.style, d.depth))
@@ -196,13 +199,37 @@ def _compound_path(d: Drawable, used: set[str], id_prefix: str) -> str:
         head, _, tail = coords.partition(" ")
         first, _, rest = tail.partition(" ")
         bodies.append(f"M{head} {first} C{rest}" + (" Z" if d.closed else ""))
+    return " ".join(bodies)
+
+
+def _outlined_line(d: Drawable, used: set[str], id_prefix: str) -> str:
+    """A stroke whose line varies in width: a group of its fill and its line's filled outline."""
+    assert d.line_outline is not None
+    resolved = resolve_style(d.style, f"stroke {d.stroke_id!r}")
+    safe, data = _ids(d.stroke_id)
+    safe = id_prefix + safe
+    if safe in used:
+        safe = _unique(safe, used)
+    used.add(safe)
+    parts = [f'<g id="{safe}" data-stroke="{data}" opacity="{fmt_number(resolved.opacity, 3)}">']
+    if resolved.fill is not None:
+        parts.append(f'<path d="{_path_data(d)}" {_paint_attrs("fill", resolved.fill)} stroke="none"/>')
+    if resolved.stroke is not None:
+        line = Drawable(d.stroke_id, d.line_outline, True, d.style, d.depth, subpaths=d.line_subpaths)
+        parts.append(f'<path d="{_path_data(line)}" fill-rule="evenodd" {_paint_attrs("fill", resolved.stroke)} '
+                     'stroke="none"/>')
+    return "".join(parts) + "</g>\n"
+
+
+def _compound_path(d: Drawable, used: set[str], id_prefix: str) -> str:
+    """The ``<path>`` of a drawable with several subpaths (a Boolean result)."""
     safe, data = _ids(d.stroke_id)
     safe = id_prefix + safe
     if safe in used:
         safe = _unique(safe, used)
     used.add(safe)
     rule = ' fill-rule="evenodd"' if d.fill_rule == "evenodd" else ""
-    return f'<path id="{safe}" data-stroke="{data}" d="{" ".join(bodies)}"{rule} {_style_attrs(d)}/>\n'
+    return f'<path id="{safe}" data-stroke="{data}" d="{_path_data(d)}"{rule} {_style_attrs(d)}/>\n'
 
 
 def background_element(frame: Frame) -> str:

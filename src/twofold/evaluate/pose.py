@@ -169,7 +169,7 @@ class Evaluator:
         # per slot (stroke, view): centre offset, rotation, de-rotated shape, per layer
         polar = model.shape_blend == "polar"
         slot_base, pt_slot_base, n_slots, n_slot_pts = [], [], 0, 0
-        cen_l, th_l, d_l, wid_l = [], [], [], []
+        cen_l, th_l, d_l, wid_l, handles_l = [], [], [], [], []
         for i, k in enumerate(sk):
             slot_base.append(n_slots)
             pt_slot_base.append(n_slot_pts)
@@ -186,7 +186,7 @@ class Evaluator:
             else:
                 theta = np.zeros(centre.shape[:2])
             derot = np.einsum("lvab,lvnb->lvna", rot2(-theta), q)
-            # each key's curve in Bézier form, so posing only blends control polygons: the conversion
+            handles_l.append(derot)  # (L, V, N, 2): the de-rotated control points themselves, for editing            # each key's curve in Bézier form, so posing only blends control polygons: the conversion
             # is linear and commutes with the rotation and translation applied at pose time
             derot = to_bezier(derot, k.stroke.curve, k.stroke.closed, k.sharpness)
             if self.auto[i]:
@@ -201,6 +201,7 @@ class Evaluator:
             as_points = np.stack([k.widths, np.zeros_like(k.widths)], axis=-1)
             wid_l.append(to_bezier(as_points, k.stroke.curve, k.stroke.closed, k.sharpness)[..., 0].reshape(n_l, -1))
         self._slot_base = np.array(slot_base, dtype=np.intp)
+        self._handles = [_as_complex(h) for h in handles_l]
         self._cen = _as_complex(np.concatenate(cen_l, axis=1) if cen_l else np.zeros((n_l, 0, 2)))
         theta_all = np.concatenate(th_l, axis=1) if th_l else np.zeros((n_l, 0))
         self._spin = np.exp(1j * theta_all)  # each key's rotation as a unit complex number
@@ -303,6 +304,33 @@ class Evaluator:
 
         return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
                      tuple(warnings), _lazy=build, _order=tuple(meta[i][0] for i in order))
+
+    def control_points(self, stroke_id: str, yaw: float, pitch: float, time: float = 0.0) -> NDArray[np.float64]:
+        """A stroke's interpolated control points in the view: (N, 2), the view's screen space (model origin
+        at (0, 0), no roll), in the stroke's own curve kind.
+
+        By the same rules as posing: the shape a key drawn here would need to reproduce what is shown.
+        This is how a stroke is redrawn in a view where it has no key, or edited there.
+        """
+        i = self._index[stroke_id]
+        yaw = wrap_yaw_scalar(float(yaw))
+        l0, l1, a = _time_lerp(self.layers, time)
+        idx, w = self.weights.query(yaw, pitch)
+        idx, w = idx[self._stroke_set[i]], w[self._stroke_set[i]]
+        slots = self._slot_base[i] + idx
+        spins, cen = self._spin[l0][slots], self._cen[l0][slots]
+        shapes = self._handles[i][l0][idx]  # (K, N)
+        if a:
+            spins = spins + a * (self._spin[l1][slots] - spins)
+            cen = cen + a * (self._cen[l1][slots] - cen)
+            shapes = shapes + a * (self._handles[i][l1][idx] - shapes)
+        z = (w * spins).sum()
+        spin = z / abs(z) if abs(z) > 1e-12 else 1.0
+        anchor = self._placed[l0, i] + a * (self._placed[l1, i] - self._placed[l0, i])
+        r = rotation_of_view(yaw, pitch)
+        base = (w * cen).sum() + anchor @ (r[0] + 1j * r[1])
+        out = (w[:, None] * shapes).sum(axis=0) * spin + base
+        return np.stack([out.real, out.imag], axis=1)
 
     def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
         """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,)."""

@@ -19,13 +19,14 @@ samples every bone at a time in a handful of vectorised operations, giving the (
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from twofold.errors import ModelError
+from twofold.errors import ModelError, ViewError
 from twofold.skeleton.bones import Skeleton
 from twofold.skeleton.kinematics import SkeletonRig, rig_for
 from twofold.skeleton.quaternions import align_signs, quat_normalize, slerp, squad, squad_controls
@@ -93,7 +94,7 @@ def _track_problems(k: int, track: BoneTrack, rig: SkeletonRig, seen: dict[str, 
     previous = -math.inf
     for j, key in enumerate(track.keys):
         where = f"{place}/keys/{j}"
-        if not (isinstance(key.time, int | float) and math.isfinite(key.time)):
+        if not (isinstance(key.time, numbers.Real) and math.isfinite(key.time)):
             problems.append((f"{where}/time", f"track of bone \"{track.bone}\", key {j}: time must be finite, got {key.time!r}"))
             continue
         q = key.rotation
@@ -147,6 +148,8 @@ class AnimationSampler:
 
     def rotations(self, time: float) -> NDArray[np.float64]:
         """Every bone's pose rotation at ``time``: (B, 4) unit quaternions in skeleton order."""
+        if not math.isfinite(time):
+            raise ViewError(f"animation time must be a finite number, got {time!r}")
         out = self._rest.copy()
         if len(self.bones) == 0:
             return out

@@ -131,18 +131,18 @@ class AnimationSampler:
         self.bones = np.array([rig.index[t.bone] for t in tracks], dtype=np.intp)
         #: (T, K) key times, padded with +inf so that counting keys at or before a time finds the segment
         self.times = np.full((m, n_keys), np.inf)
-        #: (T, K, 4) sign-aligned key rotations and squad control points, padded by repeating the last key
-        self.keys = np.zeros((m, n_keys, 4))
-        self.controls = np.zeros((m, n_keys, 4))
         self.count = np.array([len(t.keys) for t in tracks], dtype=np.intp)
+        # per segment k (keys k and k + 1; past the last key, the last key held): its two ends and the
+        # angle between them, for the keys and for squad's control points, so sampling needs no arccos
+        self._keys = _Segments(m, n_keys)
+        self._controls = _Segments(m, n_keys)
         for k, t in enumerate(tracks):
             q = align_signs(quat_normalize(np.stack([key.rotation for key in t.keys])))
-            c = squad_controls(q) if t.interpolation == "squad" else q
-            n = len(q)
-            self.times[k, :n] = [key.time for key in t.keys]
-            self.keys[k, :n], self.keys[k, n:] = q, q[-1]
-            self.controls[k, :n], self.controls[k, n:] = c, c[-1]
-        self.squad = np.array([t.interpolation == "squad" for t in tracks], dtype=bool)
+            self.times[k, :len(q)] = [key.time for key in t.keys]
+            self._keys.fill(k, q)
+            if t.interpolation == "squad":
+                self._controls.fill(k, squad_controls(q))
+        self.squad = np.flatnonzero([t.interpolation == "squad" for t in tracks]).astype(np.intp)
         self._rows = np.arange(m)
         self._rest = np.tile([1.0, 0.0, 0.0, 0.0], (self.n_bones, 1))
 
@@ -155,18 +155,56 @@ class AnimationSampler:
             return out
         after = np.count_nonzero(self.times <= time, axis=1)
         i0 = np.clip(after - 1, 0, self.count - 1)
-        i1 = np.minimum(i0 + 1, self.count - 1)
+        last = i0 >= self.count - 1
         t0 = self.times[self._rows, i0]
-        t1 = self.times[self._rows, i1]
-        span = np.where(i1 > i0, t1 - t0, 1.0)
-        u = np.where(i1 > i0, np.clip((time - t0) / span, 0.0, 1.0), 0.0)
-        q0, q1 = self.keys[self._rows, i0], self.keys[self._rows, i1]
-        q = slerp(q0, q1, u)
-        if self.squad.any():
-            s = self.squad
-            q[s] = squad(q0[s], q1[s], self.controls[s, i0[s]], self.controls[s, i1[s]], u[s])
+        t1 = self.times[self._rows, np.minimum(i0 + 1, self.count - 1)]
+        u = np.where(last, 0.0, np.clip((time - t0) / np.where(last, 1.0, t1 - t0), 0.0, 1.0))
+        q = self._keys.at(self._rows, i0, u)
+        s = self.squad
+        if len(s):
+            inner = self._controls.at(s, i0[s], u[s])
+            q[s] = slerp(q[s], inner, 2.0 * u[s] * (1.0 - u[s]))
         out[self.bones] = q
         return out
+
+
+class _Segments:
+    """Slerp segments with their angles precomputed: ends (T, K, 4), angle (T, K), 1/sin(angle) (T, K)."""
+
+    def __init__(self, tracks: int, keys: int) -> None:
+        self.start = np.zeros((tracks, keys, 4))
+        self.start[..., 0] = 1.0
+        self.end = self.start.copy()
+        self.angle = np.zeros((tracks, keys))
+        self.inv_sin = np.zeros((tracks, keys))
+
+    def fill(self, track: int, q: NDArray[np.float64]) -> None:
+        """Segments of track ``track`` from its sequence q (K, 4); past the last key, the last key held."""
+        n = len(q)
+        self.start[track, :n] = q
+        self.start[track, n:] = q[-1]
+        end = np.concatenate([q[1:], np.repeat(q[-1:], len(self.end[track]) - n + 1, axis=0)])
+        # slerp goes the short way: the end on the start's hemisphere
+        dot = np.einsum("ij,ij->i", self.start[track], end)
+        end = np.where(dot[:, None] < 0.0, -end, end)
+        self.end[track] = end
+        angle = np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+        self.angle[track] = angle
+        self.inv_sin[track] = np.where(angle > _SMALL_ANGLE, 1.0 / np.where(angle > _SMALL_ANGLE, np.sin(angle), 1.0), 0.0)
+
+    def at(self, rows: NDArray[np.intp], segment: NDArray[np.intp], u: NDArray[np.float64]) -> NDArray[np.float64]:
+        """slerp along segment ``segment[i]`` of track ``rows[i]`` at ``u[i]``: (n, 4)."""
+        a, b = self.start[rows, segment], self.end[rows, segment]
+        angle, inv = self.angle[rows, segment], self.inv_sin[rows, segment]
+        small = angle <= _SMALL_ANGLE
+        w0 = np.where(small, 1.0 - u, np.sin((1.0 - u) * angle) * inv)
+        w1 = np.where(small, u, np.sin(u * angle) * inv)
+        q = w0[:, None] * a + w1[:, None] * b
+        return q / np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+
+
+#: below this angle (radians) a slerp segment is a normalised linear blend: the same to round-off
+_SMALL_ANGLE = 1e-6
 
 
 def interpolate_keys(times: ArrayLike, rotations: ArrayLike, time: float,

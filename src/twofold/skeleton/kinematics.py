@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from twofold.errors import ModelError
 from twofold.skeleton.bones import Skeleton, topological_order
+from twofold.skeleton.limits import ConeLimit, HingeLimit
 from twofold.skeleton.quaternions import quat_normalize, quat_to_matrix
 
 
@@ -53,6 +54,8 @@ class SkeletonRig:
     tail_local: NDArray[np.float64]
     jumps: tuple[NDArray[np.intp], ...]
     root: int
+    #: each bone's joint limit, or None
+    limits: tuple[HingeLimit | ConeLimit | None, ...]
     #: (B + 1, 4, 4) the constant part of the local maps: offsets, the homogeneous row, the world's identity
     template: NDArray[np.float64]
 
@@ -91,7 +94,8 @@ class SkeletonRig:
             depth=_read_only(depth), offset=_read_only(offset), rest=_read_only(rest),
             rest_matrix=_read_only(quat_to_matrix(rest)), direction=_read_only(direction),
             length=_read_only(length), tail_local=_read_only(tail_local), jumps=tuple(jumps),
-            root=int(np.flatnonzero(parent < 0)[0]), template=_read_only(template),
+            root=int(np.flatnonzero(parent < 0)[0]), limits=tuple(b.limit for b in bones),
+            template=_read_only(template),
         )
 
     @property

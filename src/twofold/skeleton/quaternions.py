@@ -65,24 +65,59 @@ def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
     return np.where(a[..., :1] < 0.0, -a, a)
 
 
+def _quadratic_form() -> NDArray[np.float64]:
+    """(16, 9): the entries of R(q) as quadratic forms in q, so that R = (q ⊗ q)·C for unit q.
+
+    Written homogeneously (1 − 2(y² + z²) = w² + x² − y² − z²), one outer product and one matrix
+    product give all the matrices at once: a third of the time of nine separate expressions.
+    """
+    c = np.zeros((4, 4, 3, 3))
+    w, x, y, z = range(4)
+    for i, signs in enumerate(((1, 1, -1, -1), (1, -1, 1, -1), (1, -1, -1, 1))):
+        for k, sign in enumerate(signs):
+            c[k, k, i, i] = sign
+    for (i, j), (k, l), (m, n), sign in (
+        ((0, 1), (x, y), (w, z), -1), ((1, 0), (x, y), (w, z), 1),
+        ((0, 2), (x, z), (w, y), 1), ((2, 0), (x, z), (w, y), -1),
+        ((1, 2), (y, z), (w, x), -1), ((2, 1), (y, z), (w, x), 1),
+    ):
+        c[k, l, i, j] = 2.0
+        c[m, n, i, j] = 2.0 * sign
+    return c.reshape(16, 9)
+
+
+def _pivot_form() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(9, 16) and (16,): the symmetric 4×4 matrix K(R) = D·R + E whose every column is q times a factor.
+
+    Column j of K is 4·q_j·q; Shepperd's method reads q off the column with the largest diagonal.
+    """
+    d = np.zeros((3, 3, 4, 4))
+    e = np.zeros((4, 4))
+    e[np.diag_indices(4)] = 1.0
+    for r, signs in enumerate(((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))):
+        for i, sign in enumerate(signs):
+            d[i, i, r, r] = sign
+    for (i, j), (k, l), sign in (
+        ((2, 1), (0, 1), 1), ((1, 2), (0, 1), -1),
+        ((0, 2), (0, 2), 1), ((2, 0), (0, 2), -1),
+        ((1, 0), (0, 3), 1), ((0, 1), (0, 3), -1),
+        ((0, 1), (1, 2), 1), ((1, 0), (1, 2), 1),
+        ((0, 2), (1, 3), 1), ((2, 0), (1, 3), 1),
+        ((1, 2), (2, 3), 1), ((2, 1), (2, 3), 1),
+    ):
+        d[i, j, k, l] = d[i, j, l, k] = sign
+    return d.reshape(9, 16), e.reshape(16)
+
+
+_TO_MATRIX = _quadratic_form()
+_FROM_MATRIX, _FROM_MATRIX_ONES = _pivot_form()
+
+
 def quat_to_matrix(q: ArrayLike) -> NDArray[np.float64]:
     """The rotation matrix of a unit quaternion: (..., 3, 3)."""
     a = np.asarray(q, dtype=np.float64)
-    w, x, y, z = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz = x * y, x * z, y * z
-    wx, wy, wz = w * x, w * y, w * z
-    m = np.empty(a.shape[:-1] + (3, 3))
-    m[..., 0, 0] = 1.0 - 2.0 * (yy + zz)
-    m[..., 0, 1] = 2.0 * (xy - wz)
-    m[..., 0, 2] = 2.0 * (xz + wy)
-    m[..., 1, 0] = 2.0 * (xy + wz)
-    m[..., 1, 1] = 1.0 - 2.0 * (xx + zz)
-    m[..., 1, 2] = 2.0 * (yz - wx)
-    m[..., 2, 0] = 2.0 * (xz - wy)
-    m[..., 2, 1] = 2.0 * (yz + wx)
-    m[..., 2, 2] = 1.0 - 2.0 * (xx + yy)
-    return m
+    outer = (a[..., :, None] * a[..., None, :]).reshape(a.shape[:-1] + (16,))
+    return (outer @ _TO_MATRIX).reshape(a.shape[:-1] + (3, 3))
 
 
 def quat_from_matrix(m: ArrayLike) -> NDArray[np.float64]:
@@ -93,24 +128,12 @@ def quat_from_matrix(m: ArrayLike) -> NDArray[np.float64]:
     by a small number.
     """
     a = np.asarray(m, dtype=np.float64)
-    m00, m11, m22 = a[..., 0, 0], a[..., 1, 1], a[..., 2, 2]
-    d10, d01 = a[..., 1, 0], a[..., 0, 1]
-    d20, d02 = a[..., 2, 0], a[..., 0, 2]
-    d21, d12 = a[..., 2, 1], a[..., 1, 2]
-    trace = m00 + m11 + m22
-    candidates = np.stack(
-        [
-            np.stack([1.0 + trace, d21 - d12, d02 - d20, d10 - d01], axis=-1),
-            np.stack([d21 - d12, 1.0 + 2.0 * m00 - trace, d01 + d10, d02 + d20], axis=-1),
-            np.stack([d02 - d20, d01 + d10, 1.0 + 2.0 * m11 - trace, d12 + d21], axis=-1),
-            np.stack([d10 - d01, d02 + d20, d12 + d21, 1.0 + 2.0 * m22 - trace], axis=-1),
-        ],
-        axis=-2,
-    )  # (..., 4 candidates, 4)
-    pivot = np.stack([trace, m00, m11, m22], axis=-1)
-    pick = np.argmax(pivot, axis=-1)[..., None, None]
-    q = np.take_along_axis(candidates, pick, axis=-2)[..., 0, :]
-    return quat_canonical(quat_normalize(q))
+    lead = a.shape[:-2]
+    k = (a.reshape(lead + (9,)) @ _FROM_MATRIX + _FROM_MATRIX_ONES).reshape(lead + (4, 4))
+    pick = np.argmax(np.diagonal(k, axis1=-2, axis2=-1), axis=-1)[..., None, None]
+    q = np.take_along_axis(k, pick, axis=-1)[..., 0]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return np.where(q[..., :1] < 0.0, -q, q)
 
 
 def axis_angle(axis_xyz: ArrayLike, angle_deg: ArrayLike) -> NDArray[np.float64]:

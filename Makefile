@@ -28,6 +28,8 @@ test: $(VENV)/.installed-test
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/bench_scene.py
+	$(BIN)/python benchmarks/bench_skeleton.py
 
 # the pictures in README.md, made by the tool itself from the bundled sample
 readme-images: $(VENV)/.installed
@@ -39,6 +41,7 @@ readme-images: $(VENV)/.installed
 	$(BIN)/twofold import svg docs/examples/svg-views/front.svg@0,0 docs/examples/svg-views/side.svg@90,0 \
 		docs/examples/svg-views/top.svg@0,-90 -o build/readme/pip.json
 	$(BIN)/twofold sheet build/readme/pip.json -o docs/images/pip-views.png --columns 6 --size 160
+	$(BIN)/twofold render-scene house-flyby -o docs/images/house-flyby.gif --size 320 --fps 12 --no-progress
 
 lint: $(VENV)/.installed-test
 	$(BIN)/python -m mypy src/twofold

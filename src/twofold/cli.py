@@ -9,6 +9,7 @@ from pathlib import Path
 
 from twofold import __version__
 from twofold.errors import ModelError, TwofoldError
+from twofold.scene.errors import SceneError
 from twofold.frame import Frame
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
@@ -78,6 +79,14 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--fps", type=_positive_int, default=24, help="frames per second (default: 24)")
     t.add_argument("--size", type=_positive_int, default=512, help="pixels of the longer side (default: 512)")
     t.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
+
+    rs = sub.add_parser("render-scene", help="render a scene (objects and a camera keyframed in time)")
+    rs.add_argument("scene", help="scene file (.json) or the name of a bundled scene")
+    rs.add_argument("-o", "--output", required=True, help="out.mp4, out.gif or DIR/; with --frame: out.svg or out.png")
+    rs.add_argument("--fps", type=_positive_int, default=None, help="frames per second (default: the scene's)")
+    rs.add_argument("--size", type=_positive_int, default=None, help="pixels of the longer side (default: the scene's)")
+    rs.add_argument("--frame", type=int, default=None, metavar="N", help="render only frame N (from 0)")
+    rs.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
 
     sh = sub.add_parser("sheet", help="a contact sheet of twelve views, as SVG or PNG")
     sh.add_argument("model", help="model file (.json) or the name of a bundled sample")
@@ -169,6 +178,40 @@ def _cmd_turntable(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_render_scene(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from twofold.render.raster import write_png
+    from twofold.render.svg import write_svg
+    from twofold.render.video import animation_kind
+    from twofold.scene import SCENE_SAMPLES, load_scene, scene_frame, scene_sample_path, write_scene
+
+    path = Path(args.scene)
+    if not path.exists() and args.scene in SCENE_SAMPLES:
+        path = scene_sample_path(args.scene)
+    out = Path(args.output)
+    if args.frame is not None:
+        suffix = out.suffix.lower()
+        if suffix not in (".svg", ".png"):
+            raise TwofoldError(f"{out}: one frame is written as .svg or .png, not {suffix or '(no extension)'!r}")
+        scene = load_scene(path)
+        frame = scene_frame(scene, frame=args.frame, fps=args.fps, size=args.size)
+        for w in frame.warnings:
+            print(f"warning: {w}", file=sys.stderr)
+        if suffix == ".svg":
+            write_svg(frame, out)
+        else:
+            write_png(frame, out, size=int(max(frame.width, frame.height)))
+        print(f"wrote {out} (frame {args.frame})")
+        return EXIT_OK
+    animation_kind(args.output)  # an unknown kind fails before any work
+    scene = load_scene(path)
+    with tqdm(total=scene.frame_count(args.fps), unit="frame", desc="render-scene", disable=args.no_progress or None, file=sys.stderr) as bar:
+        n = write_scene(scene, args.output, fps=args.fps, size=args.size, progress=bar)
+    print(f"wrote {args.output} ({n} frames)")
+    return EXIT_OK
+
+
 def _cmd_sheet(args: argparse.Namespace) -> int:
     from twofold.demo import SHEET_VIEWS
     from twofold.render.sheet import write_contact_sheet
@@ -244,6 +287,7 @@ def _cmd_import(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "sheet": _cmd_sheet,
+            "render-scene": _cmd_render_scene,
             "info": _cmd_info,
             "validate": _cmd_validate, "import": _cmd_import}
 
@@ -259,6 +303,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return COMMANDS[args.command](args)
     except ModelError as e:
         print(f"twofold {args.command}: the model has problems:", file=sys.stderr)
+        print(str(e), file=sys.stderr)
+        return EXIT_ERROR
+    except SceneError as e:
+        print(f"twofold {args.command}: the scene has problems:", file=sys.stderr)
         print(str(e), file=sys.stderr)
         return EXIT_ERROR
     except TwofoldError as e:

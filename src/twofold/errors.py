@@ -7,18 +7,27 @@ class TwofoldError(Exception):
     """Base class of every error twofold raises on purpose."""
 
 
-class ModelError(TwofoldError):
-    """A model that breaks a rule of the format or of 2.5D evaluation.
+class ProblemsError(TwofoldError):
+    """A document that breaks rules of its format: one line per problem, each at its JSON pointer.
 
     ``problems`` lists ``(json_pointer, message)`` pairs; ``source`` names the file, if any.
     """
+
+    #: what the document is, for a message without problems listed
+    what = "document"
 
     def __init__(self, problems: list[tuple[str, str]], source: str | None = None) -> None:
         self.problems = list(problems)
         self.source = source
         where = f"{source}: " if source else ""
         lines = [f"{where}{ptr or '/'}: {msg}" for ptr, msg in self.problems]
-        super().__init__("\n".join(lines) if lines else f"{where}invalid model")
+        super().__init__("\n".join(lines) if lines else f"{where}invalid {self.what}")
+
+
+class ModelError(ProblemsError):
+    """A model that breaks a rule of the format or of 2.5D evaluation."""
+
+    what = "model"
 
 
 class FileFormatError(TwofoldError):

@@ -191,3 +191,20 @@ def test_render_and_turntable_print_constraint_cycle_warnings(tmp_path: Path, ca
     assert code == 0 and err.count("dropped the most recent") == 1
     code, out, _ = run(["validate", str(path)], capsys)
     assert code == 0 and "warning:" in out and "two" in out
+
+
+def test_render_scene(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "flyby.gif"
+    code, text, _ = run(["render-scene", "house-flyby", "-o", str(out), "--size", "64", "--fps", "4",
+                         "--no-progress"], capsys)
+    assert code == 0 and "frames" in text
+    assert len(iio.imread(out, index=None)) == 20  # 5 s at 4 fps
+    code, _, _ = run(["render-scene", "house-flyby", "--frame", "3", "--fps", "4", "--size", "64",
+                      "-o", str(tmp_path / "f.svg")], capsys)
+    assert code == 0 and 'data-stroke="house/' in (tmp_path / "f.svg").read_text()
+    code, _, err = run(["render-scene", "house-flyby", "--frame", "999", "-o", str(tmp_path / "f.png")], capsys)
+    assert code == 1 and "frames" in err and "Traceback" not in err
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "twofold-scene", "version": 1, "colour": 1}')
+    code, _, err = run(["render-scene", str(bad), "-o", str(tmp_path / "x.gif"), "--no-progress"], capsys)
+    assert code == 1 and "scene has problems" in err and "colour" in err

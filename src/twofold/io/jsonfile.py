@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Callable
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -106,7 +107,8 @@ def schema() -> dict[str, Any]:
     return json.loads(text)
 
 
-def _describe(value: Any) -> str:
+def describe(value: Any) -> str:
+    """A value as a message names it: `string 'x'`, `number 3`, `an array of 2`, …"""
     if isinstance(value, bool):
         return f"boolean {str(value).lower()}"
     if isinstance(value, (int, float)):
@@ -120,15 +122,24 @@ def _describe(value: Any) -> str:
     return "an object"
 
 
-def _schema_problems(doc: Any) -> list[Problem]:
+def schema_problems(doc: Any, schema_doc: dict[str, Any],
+                    special: Callable[[Any, list[Any]], list[Problem] | None] | None = None) -> list[Problem]:
+    """Every JSON Schema violation of ``doc`` as (JSON pointer, message), for any of twofold's formats.
+
+    ``special(error, path)`` may word an error its own way (a list of problems) or return None for the
+    common wording: unknown and missing fields, types, choices, ranges and counts.
+    """
     from jsonschema import Draft202012Validator
 
-    validator = Draft202012Validator(schema())
+    validator = Draft202012Validator(schema_doc)
     out: list[Problem] = []
     for err in sorted(validator.iter_errors(doc), key=lambda e: (list(map(str, e.absolute_path)), e.message)):
         where = list(err.absolute_path)
         kind = err.validator
-        if kind == "additionalProperties":
+        worded = special(err, where) if special is not None else None
+        if worded is not None:
+            out.extend(worded)
+        elif kind == "additionalProperties":
             allowed = sorted(err.schema.get("properties", {}))
             for extra in sorted(set(err.instance) - set(allowed)):
                 out.append((pointer([*where, extra]),
@@ -140,11 +151,11 @@ def _schema_problems(doc: Any) -> list[Problem]:
         elif kind == "type":
             want = err.validator_value
             want = " or ".join(want) if isinstance(want, list) else want
-            out.append((pointer(where), f"expected {want}, found {_describe(err.instance)}"))
+            out.append((pointer(where), f"expected {want}, found {describe(err.instance)}"))
         elif kind == "enum":
             opts = ", ".join(repr(v) for v in err.validator_value)
-            out.append((pointer(where), f"expected one of {opts}, found {_describe(err.instance)}"))
-        elif kind in ("minimum", "maximum", "exclusiveMinimum"):
+            out.append((pointer(where), f"expected one of {opts}, found {describe(err.instance)}"))
+        elif kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
             out.append((pointer(where), f"{err.instance!r} is out of range ({kind} {err.validator_value})"))
         elif kind in ("minItems", "maxItems"):
             out.append((pointer(where), f"{len(err.instance)} items, {kind} is {err.validator_value}"))
@@ -305,16 +316,16 @@ def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Proble
 def check_document(doc: Any) -> list[Problem]:
     """Every problem of a parsed document, as (JSON pointer, message); empty when valid."""
     if not isinstance(doc, dict):
-        return [("", f"expected a JSON object with \"format\": \"twofold\", found {_describe(doc)}")]
+        return [("", f"expected a JSON object with \"format\": \"twofold\", found {describe(doc)}")]
     if doc.get("format") != FORMAT:
-        found = _describe(doc["format"]) if "format" in doc else "no format field"
+        found = describe(doc["format"]) if "format" in doc else "no format field"
         return [("/format", f"not a twofold model: expected \"format\": \"twofold\", found {found}")]
     if doc.get("version") != VERSION:
         v = doc.get("version")
         if isinstance(v, int) and not isinstance(v, bool) and v > VERSION:
             return [("/version", f"version {v} is newer than this twofold reads (version {VERSION})")]
-        return [("/version", f"expected version {VERSION}, found {_describe(v) if 'version' in doc else 'none'}")]
-    problems = _schema_problems(doc)
+        return [("/version", f"expected version {VERSION}, found {describe(v) if 'version' in doc else 'none'}")]
+    problems = schema_problems(doc, schema())
     if problems:
         return problems
     return _semantic_problems(doc)

@@ -18,19 +18,23 @@ from pathlib import Path
 
 from twofold.errors import TwofoldError
 
-__all__ = ["SAMPLES", "sample_path"]
+__all__ = ["SAMPLES", "bundled_names", "bundled_path", "sample_path"]
 
 _SUFFIX = ".json"
 
 
-def _names() -> tuple[str, ...]:
+def bundled_names(subfolder: str = "") -> tuple[str, ...]:
+    """The names of the bundled files (*.json) in this package, or in one of its subfolders."""
     files = resources.files(__name__)
-    return tuple(sorted(f.name[: -len(_SUFFIX)] for f in files.iterdir()
+    folder = files.joinpath(subfolder) if subfolder else files
+    if not folder.is_dir():
+        return ()
+    return tuple(sorted(f.name[: -len(_SUFFIX)] for f in folder.iterdir()
                         if f.is_file() and f.name.endswith(_SUFFIX)))
 
 
 #: the names of the bundled samples, sorted
-SAMPLES: tuple[str, ...] = _names()
+SAMPLES: tuple[str, ...] = bundled_names()
 
 # a package imported from a zip file has no real paths; its files are extracted once, for the process
 _extracted = contextlib.ExitStack()
@@ -45,10 +49,16 @@ def sample_path(name: str) -> Path:
     TwofoldError
         For a name that is not a bundled sample; the message lists the known ones.
     """
-    if name not in SAMPLES:
-        known = ", ".join(SAMPLES) or "(none)"
-        raise TwofoldError(f"unknown sample {name!r}; the bundled samples are: {known}")
-    ref = resources.files(__name__) / f"{name}{_SUFFIX}"
+    return bundled_path(name, "", "sample", SAMPLES)
+
+
+def bundled_path(name: str, subfolder: str, kind: str, known: tuple[str, ...]) -> Path:
+    """The real path of a bundled file; an unknown ``name`` is a `TwofoldError` listing the ``known`` ones."""
+    if name not in known:
+        listed = ", ".join(known) or "(none)"
+        raise TwofoldError(f"unknown {kind} {name!r}; the bundled {kind}s are: {listed}")
+    files = resources.files(__name__)
+    ref = (files.joinpath(subfolder) if subfolder else files) / f"{name}{_SUFFIX}"
     if isinstance(ref, Path):
         return ref
     return Path(_extracted.enter_context(resources.as_file(ref)))

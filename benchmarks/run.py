@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from synthetic import blob_model  # noqa: E402
+from synthetic import biped_model, blob_model  # noqa: E402
 
 from twofold.evaluate.pose import evaluator_for  # noqa: E402
 from twofold.render.raster import png_bytes  # noqa: E402
@@ -75,6 +75,13 @@ def main() -> None:
         target = "≤ 10 ms" if n == 1000 else ""
         verdict = ("ok" if t <= 0.010 else "MISS") if n == 1000 else ""
         rows.append((f"pose, {n:,} strokes", f"{t * 1e3:.3f} ms", target, verdict))
+
+    bm = biped_model()
+    bev = evaluator_for(bm)
+    times = iter(range(10**9))
+    t = median_seconds(lambda: bev.pose(next(yaws) * 0.37 % 360 - 180, 10.0, time=(next(times) % 100) / 100), 500)
+    rows.append((f"pose, {len(bm.skeleton.bones)}-bone character, {len(bm.strokes)} strokes", f"{1 / t:,.0f} poses/s",
+                 "≥ 1,000 poses/s", "ok" if 1 / t >= 1000 else "MISS"))
 
     alien = Path(__file__).resolve().parents[2] / "shared" / "rivers" / "alien.xml"
     if alien.exists():

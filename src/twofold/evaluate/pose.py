@@ -29,7 +29,7 @@ from collections import defaultdict
 import numpy as np
 from numpy.typing import NDArray
 
-from twofold.errors import ViewError
+from twofold.errors import ModelError, TwofoldError, ViewError
 from twofold.evaluate.anchors import normal_equations, solve_anchors
 from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys
@@ -226,6 +226,7 @@ class Evaluator:
                 by_name.setdefault(s.name, []).append(i)
         self.booleans = BooleanPlan.build({i: s.boolean for i, s in enumerate(strokes) if s.boolean},
                                           self._index, by_name)
+        self._bones = _compile_bones(model, strokes)
         self._frame_views: ViewWeights | None = None
         if model.order_source == "extreme-frames":
             self._frame_views = ViewWeights([np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg]
@@ -313,6 +314,9 @@ class Evaluator:
         This is how a stroke is redrawn in a view where it has no key, or edited there.
         """
         i = self._index[stroke_id]
+        if self._bones is not None and i in set(self._bones.strokes.tolist()):
+            raise TwofoldError(f"control_points: stroke {stroke_id!r} is on a bone; editing strokes on bones "
+                               "in a camera view is not implemented yet")
         yaw = wrap_yaw_scalar(float(yaw))
         l0, l1, a = _time_lerp(self.layers, time)
         idx, w = self.weights.query(yaw, pitch)
@@ -345,6 +349,10 @@ class Evaluator:
         l0, l1, a = _time_lerp(self.layers, time)
         idx, w = self.weights.query(yaw, pitch)
         idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)  # (S, K)
+        bones = self._bones.frames(yaw, pitch, time, self.weights, self._stroke_set, idx, w) \
+            if self._bones is not None else None
+        if bones is not None:
+            idx, w = bones.idx, bones.w
         slots = self._slot_base[:, None] + idx
         spins = self._spin[l0].take(slots)
         cen = self._cen[l0].take(slots)
@@ -363,7 +371,20 @@ class Evaluator:
             anchor = anchor + a * (self.anchors[l1] - anchor)
             placed = placed + a * (self._placed[l1] - placed)
         depth = anchor @ r[2]
-        base = (w * cen).sum(axis=1) + placed @ (r[0] + 1j * r[1])  # (S,) complex
+        proj = placed @ (r[0] + 1j * r[1])
+        local = (w * cen).sum(axis=1)
+        if bones is not None:
+            # strokes on bones: the anchor sits in the bone's frame, and the image turns by the bone's roll
+            on = bones.strokes
+            world = np.einsum("sab,sb->sa", bones.rotations, anchor[on]) + bones.origins
+            cam = world @ r.T
+            depth = depth.copy()
+            depth[on] = cam[:, 2]
+            proj = proj.copy()
+            proj[on] = (cam[:, 0] + 1j * cam[:, 1]) * self.auto[on]
+            spin = spin * bones.roll
+            local = local * bones.roll
+        base = local + proj  # (S,) complex
         coef = w * spin[:, None]  # (S, K): weight and rotation of each corner's shape
 
         # per output control point (M of them), corners along axis 0: gathers with take, which is
@@ -389,6 +410,69 @@ class Evaluator:
                 widths = widths + a * (self._widths[l1].take(corner_rows) - widths)
             widths = (wp * widths).sum(axis=0)
         return out.view(np.float64).reshape(-1, 2), depth, widths
+
+
+@dataclasses.dataclass(frozen=True)
+class _BoneFrames:
+    """Per-pose state of strokes on bones: their views' weights, frames and image roll."""
+
+    idx: NDArray[np.intp]
+    w: NDArray[np.float64]
+    strokes: NDArray[np.intp]
+    rotations: NDArray[np.float64]
+    origins: NDArray[np.float64]
+    roll: NDArray[np.complex128]
+
+
+class _Bones:
+    """A model's skeleton compiled for posing: which strokes ride which bones (Di Fiore et al. level 2)."""
+
+    def __init__(self, model: Model, strokes: tuple[Stroke, ...]) -> None:
+        from twofold.skeleton import AnimationSampler, attachment_table, rig_for
+
+        assert model.skeleton is not None
+        self.rig = rig_for(model.skeleton)
+        self.sampler = AnimationSampler(model.skeleton, model.animation) if model.animation is not None else None
+        self.strokes = np.array([i for i, s in enumerate(strokes) if s.bone is not None], dtype=np.intp)
+        attachments = [strokes[i].bone for i in self.strokes]
+        self.table = attachment_table(self.rig, attachments,  # type: ignore[arg-type]
+                                      where="/strokes")
+        # strokes on one attachment share one view of the camera
+        groups: dict[tuple[object, ...], list[int]] = {}
+        for j, att in enumerate(attachments):
+            assert att is not None
+            groups.setdefault((att.bones, att.weights), []).append(j)
+        self.groups = [np.array(g, dtype=np.intp) for g in groups.values()]
+        self.first = np.array([g[0] for g in self.groups], dtype=np.intp)
+        self.n_strokes = len(strokes)
+
+    def frames(self, yaw: float, pitch: float, time: float, weights: ViewWeights | GridWeights,
+               stroke_set: NDArray[np.intp], idx: NDArray[np.intp], w: NDArray[np.float64]) -> _BoneFrames:
+        from twofold.skeleton import attachment_frames, pose_skeleton, view_of_bone
+
+        rotations = self.sampler.rotations(time) if self.sampler is not None else None
+        pose = pose_skeleton(self.rig, rotations)
+        frame_r, frame_o = attachment_frames(pose, self.table)
+        v_yaw, v_pitch, v_roll = view_of_bone(frame_r[self.first], rotation_of_view(yaw, pitch))
+        idx, w = idx.copy(), w.copy()
+        roll = np.ones(self.n_strokes, dtype=np.complex128)
+        for group, y, p, rl in zip(self.groups, v_yaw, v_pitch, v_roll, strict=True):
+            members = self.strokes[group]
+            gi, gw = weights.query(float(y), float(min(max(p, -90.0), 90.0)))
+            idx[members] = gi.take(stroke_set[members], axis=0)
+            w[members] = gw.take(stroke_set[members], axis=0)
+            roll[members] = complex(math.cos(math.radians(rl)), math.sin(math.radians(rl)))
+        return _BoneFrames(idx, w, self.strokes, frame_r, frame_o, roll)
+
+
+def _compile_bones(model: Model, strokes: tuple[Stroke, ...]) -> _Bones | None:
+    on_bones = [i for i, s in enumerate(strokes) if s.bone is not None]
+    if model.skeleton is None:
+        if on_bones:
+            raise ModelError([(f"/strokes/{i}", f"stroke {strokes[i].label!r} is on a bone, but the model has no "
+                               "skeleton") for i in on_bones])
+        return None
+    return _Bones(model, strokes)
 
 
 def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:

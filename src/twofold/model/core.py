@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 if TYPE_CHECKING:
     from twofold.frame import Frame
+    from twofold.skeleton import Attachment, Skeleton, SkeletonAnimation
 
 CurveKind = Literal["bezier", "spline", "subdivision"]
 AnchorMode = Literal["auto", "none"]
@@ -217,6 +218,9 @@ class Stroke:
     #: shown by default; ``visibility`` rules override this inside their regions, later ones winning
     visible: bool = True
     visibility: tuple[VisibilityRule, ...] = ()
+    #: the bone (or two weighted bones) of the model's skeleton this stroke is drawn on: its key views
+    #: are then views of the bone, and its anchor sits in the bone's frame
+    bone: Attachment | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "keys", tuple(self.keys))
@@ -281,6 +285,9 @@ class Model:
     view_interpolation: ViewScheme = "delaunay"
     #: with ``view_interpolation="grid"``: a cubic through the keys along each axis, or None for linear
     cubic: KochanekBartels | None = None
+    #: a 3D skeleton carrying the strokes that name a ``bone`` (Di Fiore et al. level 2), and its animation
+    skeleton: Skeleton | None = None
+    animation: SkeletonAnimation | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))

@@ -26,6 +26,13 @@ from twofold.evaluate.graphs import find_cycle
 from twofold.evaluate.views import view_key
 from twofold.io.atomic import write_text_atomic
 from twofold.io.files import read_input
+from twofold.io.skeleton_json import (
+    attachment_from_document,
+    attachment_to_document,
+    skeleton_from_document,
+    skeleton_problems,
+    skeleton_to_document,
+)
 from twofold.model.core import (
     DEFAULT_HYSTERESIS_PX,
     Canvas,
@@ -220,6 +227,7 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
             else:
                 slots[slot] = ki
     out += _reference_problems(doc, seen_ids)
+    out += skeleton_problems(doc)
     group_ids: dict[str, int] = {}
     member_of: dict[str, str] = {}
     for gi, g in enumerate(doc.get("groups", [])):
@@ -355,7 +363,8 @@ def model_from_document(doc: dict[str, Any]) -> Model:
                               closed=s.get("closed", True), curve=s.get("curve", "spline"),
                               anchor=s.get("anchor", "auto"), derive=derive, boolean=s.get("boolean"),
                               same_depth_as=s.get("same_depth_as"), mirror_of=s.get("mirror_of"),
-                              visible=s.get("visible", True), visibility=rules))
+                              visible=s.get("visible", True), visibility=rules,
+                              bone=attachment_from_document(s.get("bone"))))
     groups = tuple(Group(g["id"], tuple(g["strokes"]), g.get("name")) for g in doc.get("groups", []))
     c = doc.get("canvas", {})
     canvas = Canvas(float(c.get("width", 512.0)), float(c.get("height", 512.0)), c.get("background", "#ffffff"))
@@ -371,8 +380,9 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     hysteresis = float(ordering.get("hysteresis", DEFAULT_HYSTERESIS_PX))
     frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]))
                    for f in doc.get("extreme_frames", []))
+    skeleton, animation = skeleton_from_document(doc)
     return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
-                 ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic)
+                 ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic, skeleton, animation)
 
 
 def _num(v: float) -> float | int:
@@ -404,6 +414,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
             if getattr(s, field_name) is not None:
                 entry[field_name] = getattr(s, field_name)
         entry["visible"] = s.visible
+        if s.bone is not None:
+            entry["bone"] = attachment_to_document(s.bone)
         if s.visibility:
             entry["visibility"] = [{"visible": r.visible, "region": _region(r.region)} for r in s.visibility]
         keys = []
@@ -444,6 +456,7 @@ def document_from_model(model: Model) -> dict[str, Any]:
         ],
         "extreme_frames": [{"yaw": _num(f.yaw_deg), "pitch": _num(f.pitch_deg), "order": list(f.order)}
                            for f in model.extreme_frames],
+        **({"skeleton": skeleton_to_document(model.skeleton, model.animation)} if model.skeleton is not None else {}),
     }
 
 

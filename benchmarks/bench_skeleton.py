@@ -9,15 +9,17 @@ bones' depths. Run: `.venv/bin/python benchmarks/bench_skeleton.py`.
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
-from collections.abc import Callable
 from itertools import count
 
 import numpy as np
 
-from twofold.skeleton import (
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from timing import median_seconds  # noqa: E402
+from twofold.skeleton import (  # noqa: E402
     AnimationSampler,
     Attachment,
     BoneTrack,
@@ -35,18 +37,6 @@ from twofold.skeleton import (
 
 FK_TARGET_S = 0.3e-3
 POSES_TARGET = 1000.0
-
-
-def median_seconds(fn: Callable[[], object], number: int, repeat: int = 7) -> float:
-    """Median over ``repeat`` runs of the mean time of one call, in seconds."""
-    fn()  # warm caches
-    runs = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        runs.append((time.perf_counter() - t0) / number)
-    return statistics.median(runs)
 
 
 def main() -> int:

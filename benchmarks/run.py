@@ -6,33 +6,19 @@ Targets on a 2-core machine (issue: core): ≥ 10,000 poses/s for 32 strokes; SV
 
 from __future__ import annotations
 
-import statistics
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
 from synthetic import biped_model, blob_model  # noqa: E402
+from timing import median_seconds  # noqa: E402
 
 from twofold.evaluate.pose import evaluator_for  # noqa: E402
 from twofold.render.raster import png_bytes  # noqa: E402
 from twofold.render.video import write_animation  # noqa: E402
 from twofold.turntable import turntable  # noqa: E402
-
-
-def median_seconds(fn: Callable[[], object], number: int, repeat: int = 7) -> float:
-    """Median over ``repeat`` runs of the mean time of one call, in seconds."""
-    fn()  # warm caches
-    runs = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        runs.append((time.perf_counter() - t0) / number)
-    return statistics.median(runs)
 
 
 def main() -> None:

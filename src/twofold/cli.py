@@ -98,7 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
     i.add_argument("model", help="model file (.json) or the name of a bundled sample")
 
     v = sub.add_parser("validate", help="check a model file; one line per problem, exit 1 if any")
-    v.add_argument("model", help="model file (.json)")
+    v.add_argument("model", help="model file (.json) or the name of a bundled sample")
 
     imp = sub.add_parser("import", help="make a model from other files")
     kinds = imp.add_subparsers(dest="kind", metavar="KIND", parser_class=_Parser, required=True)
@@ -112,14 +112,20 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _load(ref: str):  # noqa: ANN202
-    from twofold.io.jsonfile import load
+def _model_path(ref: str) -> Path:
+    """A model file, or the file of the bundled sample of that name when no such file exists."""
     from twofold.samples import SAMPLES, sample_path
 
     path = Path(ref)
     if not path.exists() and ref in SAMPLES:
-        path = sample_path(ref)
-    return load(path)
+        return sample_path(ref)
+    return path
+
+
+def _load(ref: str):  # noqa: ANN202
+    from twofold.io.jsonfile import load
+
+    return load(_model_path(ref))
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -237,7 +243,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
 def _cmd_validate(args: argparse.Namespace) -> int:
     from twofold.io.jsonfile import validate
 
-    problems = validate(args.model)
+    problems = validate(_model_path(args.model))
     if not problems:
         from twofold.evaluate.ordering import constraint_cycles
         from twofold.evaluate.pose import evaluator_for

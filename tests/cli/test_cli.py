@@ -208,3 +208,9 @@ def test_render_scene(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     bad.write_text('{"format": "twofold-scene", "version": 1, "colour": 1}')
     code, _, err = run(["render-scene", str(bad), "-o", str(tmp_path / "x.gif"), "--no-progress"], capsys)
     assert code == 1 and "scene has problems" in err and "colour" in err
+
+
+def test_bundled_samples_by_name(capsys: pytest.CaptureFixture[str]) -> None:
+    for name in ("head", "rocket", "house", "airplane"):
+        code, out, _ = run(["validate", name], capsys)
+        assert code == 0 and f"{name}: valid" in out

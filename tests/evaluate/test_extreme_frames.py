@@ -75,3 +75,14 @@ def test_all_permutations_of_three_keep_every_stroke() -> None:
     for p, q in itertools.product(itertools.permutations("abc"), repeat=2):
         m = model((ExtremeFrame(0, 0, p), ExtremeFrame(90, 0, q)))
         assert sorted(m.pose(44, 0).order) == ["a", "b", "c"]
+
+
+def test_with_the_grid_scheme_frame_orders_switch_at_the_grid_midlines() -> None:
+    """Grid weights (not triangles) decide between frames: between (0, 0) and (90, 0) at any pitch of the row."""
+    frames = (ExtremeFrame(0, 0, ("c", "b", "a")), ExtremeFrame(90, 0, ("a", "c", "b")),
+              ExtremeFrame(0, -30, ("c", "b", "a")), ExtremeFrame(90, -30, ("a", "c", "b")))
+    m = Model((blob("a", -30), blob("b", 0), blob("c", 30)), extreme_frames=frames, order_source="extreme-frames",
+              view_interpolation="grid")
+    for pitch in (0.0, -10.0, -20.0, -30.0):
+        assert m.pose(44, pitch).order == ["c", "b", "a"], pitch
+        assert m.pose(46, pitch).order == ["a", "c", "b"], pitch

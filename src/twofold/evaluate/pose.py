@@ -227,10 +227,12 @@ class Evaluator:
         self.booleans = BooleanPlan.build({i: s.boolean for i, s in enumerate(strokes) if s.boolean},
                                           self._index, by_name)
         self._bones = _compile_bones(model, strokes)
-        self._frame_views: ViewWeights | None = None
+        self._frame_views: ViewWeights | GridWeights | None = None
         if model.order_source == "extreme-frames":
-            self._frame_views = ViewWeights([np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg]
-                                                       for f in model.extreme_frames])])
+            # the frames' orders are weighted by the model's own view scheme (linear: votes need weights ≥ 0)
+            frame_views = [np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg] for f in model.extreme_frames])]
+            self._frame_views = (GridWeights(frame_views) if model.view_interpolation == "grid"
+                                 else ViewWeights(frame_views))
         self._outlines = OutlineBatch(self.booleans.operands, self._out_off, [s.closed for s in strokes],
                                       BOOLEAN_SAMPLES_PER_SEGMENT)
         self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)

@@ -77,3 +77,25 @@ def test_a_stroke_on_a_bone_needs_a_skeleton() -> None:
         Model((s,)).pose(0, 0)
     with pytest.raises(ModelError, match="no bone"):
         Model((s,), skeleton=Skeleton((Bone("leg", length=1.0),))).pose(0, 0)
+
+
+def test_an_override_puts_one_bone_in_front_where_they_cross() -> None:
+    """The hand swings behind the body; an override keeps it in front from time 0.5 on, in every view."""
+    from twofold.skeleton import BoneOrderOverride
+
+    skeleton = Skeleton((Bone("body", length=10.0), Bone("arm", parent="body", head=(0.0, 0.0, 0.0), length=40.0,
+                                                           direction=(0.0, 0.0, 1.0))))
+    swing = SkeletonAnimation((BoneTrack("arm", (RotationKey(0.0, axis_angle((0, 1, 0), 0.0)),
+                                                  RotationKey(1.0, axis_angle((0, 1, 0), 180.0)))),))
+    body = Stroke("body", (KeyDrawing(0, 0, blob(40, 60)), KeyDrawing(90, 0, blob(30, 60))), derive=OFF,
+                  bone=Attachment("body"))
+    hand = Stroke("hand", (KeyDrawing(0, 0, blob(8, 8)), KeyDrawing(90, 0, blob(8, 8, (40, 0)))), derive=OFF,
+                  bone=Attachment("arm"))
+    override = BoneOrderOverride("arm", "body", time_range=(0.5, 1.0), id="hand-in-front")
+    m = Model((hand, body), skeleton=skeleton, animation=swing, bone_overrides=(override,))
+    assert m.pose(0, 0, time=1.0).order == ["body", "hand"]  # the override holds
+    plain = Model((hand, body), skeleton=skeleton, animation=swing)
+    assert plain.pose(0, 0, time=1.0).order == ["hand", "body"]
+    assert m.pose(180, 0, time=0.25).order == ["hand", "body"]  # outside its time range, depth decides
+    with pytest.raises(ModelError, match="no bone 'leg'"):
+        Model((hand, body), skeleton=skeleton, bone_overrides=(BoneOrderOverride("leg", "body"),)).pose(0, 0)

@@ -25,6 +25,8 @@ def doc() -> dict[str, Any]:
                       {"id": "hand", "parent": "arm", "length": 10, "limit": {"cone": {"max_swing": 45}}}],
             "animation": [{"bone": "arm", "keys": [{"time": 0, "rotation": [1, 0, 0, 0]},
                                                    {"time": 1, "rotation": [0.7071068, 0, 0, 0.7071068]}]}],
+            "overrides": [{"id": "arm-first", "front": "arm", "behind": "body", "time": [0.5, 1],
+                           "region": [[-45, -30], [45, -30], [45, 30], [-45, 30]]}],
         },
         "strokes": [
             {"id": "torso", "bone": "body", "keys": [{"yaw": 0, "pitch": 0, "points": SQUARE}]},
@@ -38,6 +40,7 @@ def test_round_trip_and_posing(doc: dict[str, Any]) -> None:
     model = loads(json.dumps(doc))
     assert [b.id for b in model.skeleton.bones] == ["body", "arm", "hand"]
     assert model.stroke("sleeve").bone.weights == (0.25, 0.75)
+    assert model.bone_overrides[0].time_range == (0.5, 1.0) and model.bone_overrides[0].region is not None
     again = loads(json.dumps(document_from_model(model)))
     assert document_from_model(again) == document_from_model(model)
     a = model.pose(0, 0, time=0).drawable("sleeve").points
@@ -53,6 +56,8 @@ def test_round_trip_and_posing(doc: dict[str, Any]) -> None:
     (lambda d: d.pop("skeleton"), "/strokes/0/bone", "no skeleton"),
     (lambda d: d["skeleton"]["animation"][0]["keys"].reverse(), "/skeleton/animation/0", "not after the previous key"),
     (lambda d: d["skeleton"]["bones"][1]["limit"].update(cone={"max_swing": 1}), "/skeleton/bones/1/limit", "too many properties"),
+    (lambda d: d["skeleton"]["overrides"][0].update(behind="tail"), "/skeleton/overrides/0/behind", "'tail'"),
+    (lambda d: d["skeleton"]["overrides"][0].update(time=[2, 1]), "/skeleton/overrides/0/time", "after it ends"),
 ])
 def test_bad_skeletons_name_their_place(doc: dict[str, Any], edit, pointer: str, needle: str) -> None:
     bad = copy.deepcopy(doc)

@@ -120,12 +120,14 @@ def frame_order(ranks: NDArray[np.intp], frames: NDArray[np.intp], weights: NDAr
 
 def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, rules: OrderRules | None = None,
                 previous: Sequence[int] | None = None,
-                frame_weights: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None) -> tuple[list[int], list[str]]:
+                frame_weights: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None,
+                extra: Sequence[tuple[int, int, str]] = ()) -> tuple[list[int], list[str]]:
     """The shown strokes of a view, back to front, and the warnings of this view.
 
     depth : (S,) the anchors' depths in the view; ``previous``: the previous frame's order, if any;
     ``frame_weights``: the extreme frames blended in the view and their weights, for a model whose
-    order comes from extreme frames.
+    order comes from extreme frames. ``extra``: further active constraints (below, above, name), added
+    after the model's own (bone order overrides).
     """
     band = rules.hysteresis_px if rules is not None else 0.0
     if frame_weights is not None and rules is not None and rules.frame_ranks is not None:
@@ -134,15 +136,16 @@ def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, ru
         order = hysteresis_order(depth, previous, band)
     else:
         order = depth_order(depth).tolist()
-    if rules is None or rules.trivial:
+    if rules is None or (rules.trivial and not extra):
         return order, []
     warnings: list[str] = []
     n_c = len(rules.above)
     active_regions = rules.regions.contains(yaw_deg, pitch_deg)
     active = np.flatnonzero(active_regions[:n_c])
-    if len(active):
-        edges, warnings = _break_cycles(
-            [(int(rules.below[c]), int(rules.above[c]), int(c)) for c in active], rules.constraint_names)
+    if len(active) or extra:
+        edges = [(int(rules.below[c]), int(rules.above[c]), int(c)) for c in active]
+        edges += [(lo, hi, n_c + k) for k, (lo, hi, _) in enumerate(extra)]
+        edges, warnings = _break_cycles(edges, (*rules.constraint_names, *(name for _, _, name in extra)))
         order = _constrained(order, edges)
     if any(g >= 0 for g in rules.glued_to):
         order = _glue(order, rules.glued_to)

@@ -282,7 +282,8 @@ class Evaluator:
         if self._frame_views is not None:
             idx, w = self._frame_views.query(yaw_w, pitch)
             frame_weights = (idx[0], w[0])
-        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights)
+        extra = self._bones.override_edges(yaw_w, pitch, time) if self._bones is not None else ()
+        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights, extra)
         meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
         has_widths = self._has_widths
 
@@ -447,6 +448,25 @@ class _Bones:
         self.groups = [np.array(g, dtype=np.intp) for g in groups.values()]
         self.first = np.array([g[0] for g in self.groups], dtype=np.intp)
         self.n_strokes = len(strokes)
+        # strokes by the (first) bone they are on, for order overrides between bones
+        self.on_bone: dict[str, list[int]] = {}
+        for i, att in zip(self.strokes, attachments, strict=True):
+            assert att is not None
+            self.on_bone.setdefault(att.bones[0], []).append(int(i))
+        for o in model.bone_overrides:
+            for b in (o.front, o.behind):
+                if b not in self.rig.index:
+                    raise ModelError([("/skeleton/overrides", f"order override {o.label}: no bone {b!r}")])
+        self.overrides = model.bone_overrides
+
+    def override_edges(self, yaw: float, pitch: float, time: float) -> list[tuple[int, int, str]]:
+        """(below, above, name) for every stroke pair that an active bone order override puts in order."""
+        out: list[tuple[int, int, str]] = []
+        for o in self.overrides:
+            if o.active(yaw, pitch, time):
+                name = f"bone order override {o.label}"
+                out += [(lo, hi, name) for hi in self.on_bone.get(o.front, []) for lo in self.on_bone.get(o.behind, [])]
+        return out
 
     def frames(self, yaw: float, pitch: float, time: float, weights: ViewWeights | GridWeights,
                stroke_set: NDArray[np.intp], idx: NDArray[np.intp], w: NDArray[np.float64]) -> _BoneFrames:
@@ -470,6 +490,8 @@ class _Bones:
 def _compile_bones(model: Model, strokes: tuple[Stroke, ...]) -> _Bones | None:
     on_bones = [i for i, s in enumerate(strokes) if s.bone is not None]
     if model.skeleton is None:
+        if model.bone_overrides:
+            raise ModelError([("/skeleton", "the model has bone order overrides but no skeleton")])
         if on_bones:
             raise ModelError([(f"/strokes/{i}", f"stroke {strokes[i].label!r} is on a bone, but the model has no "
                                "skeleton") for i in on_bones])

@@ -29,6 +29,7 @@ from twofold.io.files import read_input
 from twofold.io.skeleton_json import (
     attachment_from_document,
     attachment_to_document,
+    overrides_from_document,
     skeleton_from_document,
     skeleton_problems,
     skeleton_to_document,
@@ -382,7 +383,8 @@ def model_from_document(doc: dict[str, Any]) -> Model:
                    for f in doc.get("extreme_frames", []))
     skeleton, animation = skeleton_from_document(doc)
     return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
-                 ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic, skeleton, animation)
+                 ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic, skeleton, animation,
+                 overrides_from_document(doc))
 
 
 def _num(v: float) -> float | int:
@@ -456,7 +458,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
         ],
         "extreme_frames": [{"yaw": _num(f.yaw_deg), "pitch": _num(f.pitch_deg), "order": list(f.order)}
                            for f in model.extreme_frames],
-        **({"skeleton": skeleton_to_document(model.skeleton, model.animation)} if model.skeleton is not None else {}),
+        **({"skeleton": skeleton_to_document(model.skeleton, model.animation, model.bone_overrides)}
+           if model.skeleton is not None else {}),
     }
 
 

@@ -7,7 +7,9 @@
              "limit": {"hinge": {"axis": [x, y, z], "min": -90, "max": 90}}
                     | {"cone": {"max_swing": 45, "min_twist": -30, "max_twist": 30}}}],
   "animation": [{"bone": "arm", "interpolation": "slerp" | "squad",
-                 "keys": [{"time": 0, "rotation": [w, x, y, z]}]}]
+                 "keys": [{"time": 0, "rotation": [w, x, y, z]}]}],
+  "overrides": [{"id": "hand-in-front", "front": "hand", "behind": "hip", "region": [[yaw, pitch], ...],
+                 "time": [start, end]}]
 }
 stroke: "bone": "arm"  |  {"bones": ["upper", "fore"], "weights": [0.3, 0.7]}
 ```
@@ -55,6 +57,17 @@ def skeleton_from_document(doc: dict[str, Any]):  # noqa: ANN201
     return skeleton, (SkeletonAnimation(tracks) if tracks else None)
 
 
+def overrides_from_document(doc: dict[str, Any]) -> tuple[Any, ...]:
+    """The skeleton's bone order overrides (`twofold.skeleton.BoneOrderOverride`), in file order."""
+    from twofold.model.core import Region
+    from twofold.skeleton import BoneOrderOverride
+
+    return tuple(BoneOrderOverride(o["front"], o["behind"],
+                                   Region(np.array(o["region"], float)) if "region" in o else None,
+                                   (float(o["time"][0]), float(o["time"][1])) if "time" in o else None, o.get("id"))
+                 for o in doc.get("skeleton", {}).get("overrides", []))
+
+
 def attachment_from_document(value: Any):  # noqa: ANN201
     from twofold.skeleton import Attachment
 
@@ -86,10 +99,18 @@ def skeleton_problems(doc: dict[str, Any]) -> list[Problem]:
                 return [(f"/strokes/{i}/bone" if not p.startswith("/strokes") else p, m) for p, m in e.problems]
     except ModelError as e:
         return [("/skeleton" + (p.replace("/tracks", "/animation") if p else ""), m) for p, m in e.problems]
-    return []
+    bone_ids = {b["id"] for b in doc["skeleton"]["bones"]}
+    out: list[Problem] = []
+    for k, o in enumerate(doc["skeleton"].get("overrides", [])):
+        for end in ("front", "behind"):
+            if o[end] not in bone_ids:
+                out.append((f"/skeleton/overrides/{k}/{end}", f"no bone {o[end]!r} in the skeleton"))
+        if "time" in o and o["time"][0] > o["time"][1]:
+            out.append((f"/skeleton/overrides/{k}/time", f"starts at {o['time'][0]:g} after it ends at {o['time'][1]:g}"))
+    return out
 
 
-def skeleton_to_document(skeleton, animation) -> dict[str, Any]:  # noqa: ANN001
+def skeleton_to_document(skeleton, animation, overrides=()) -> dict[str, Any]:  # noqa: ANN001
     from twofold.skeleton import HingeLimit
 
     def num(v: float) -> float | int:
@@ -120,6 +141,11 @@ def skeleton_to_document(skeleton, animation) -> dict[str, Any]:  # noqa: ANN001
         out["animation"] = [{"bone": t.bone, "interpolation": t.interpolation,
                              "keys": [{"time": num(k.time), "rotation": [num(v) for v in k.rotation]} for k in t.keys]}
                             for t in animation.tracks]
+    if overrides:
+        out["overrides"] = [{**({"id": o.id} if o.id is not None else {}), "front": o.front, "behind": o.behind,
+                             **({"region": [[num(y), num(p)] for y, p in o.region.points]} if o.region is not None else {}),
+                             **({"time": [num(o.time_range[0]), num(o.time_range[1])]} if o.time_range else {})}
+                            for o in overrides]
     return out
 
 

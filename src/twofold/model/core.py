@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 if TYPE_CHECKING:
     from twofold.frame import Frame
-    from twofold.skeleton import Attachment, Skeleton, SkeletonAnimation
+    from twofold.skeleton import Attachment, BoneOrderOverride, Skeleton, SkeletonAnimation
 
 CurveKind = Literal["bezier", "spline", "subdivision"]
 AnchorMode = Literal["auto", "none"]
@@ -288,12 +288,15 @@ class Model:
     #: a 3D skeleton carrying the strokes that name a ``bone`` (Di Fiore et al. level 2), and its animation
     skeleton: Skeleton | None = None
     animation: SkeletonAnimation | None = None
+    #: where bones coincide or cross: one bone's strokes in front of another's, in some views and times
+    bone_overrides: tuple[BoneOrderOverride, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))
         object.__setattr__(self, "groups", tuple(self.groups))
         object.__setattr__(self, "constraints", tuple(self.constraints))
         object.__setattr__(self, "extreme_frames", tuple(self.extreme_frames))
+        object.__setattr__(self, "bone_overrides", tuple(self.bone_overrides))
 
     def stroke(self, stroke_id: str) -> Stroke:
         for s in self.strokes:

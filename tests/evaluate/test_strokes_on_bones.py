@@ -56,8 +56,8 @@ def test_the_anchor_rides_the_bone() -> None:
     assert np.linalg.norm(end) == pytest.approx(60, abs=1e-6) and abs(end[1]) < 1e-6
 
 
-def test_order_follows_the_bones_depth() -> None:
-    """A hand on a bone that swings from in front of the body to behind it."""
+def swinging_hand(overrides: tuple[object, ...] = ()) -> Model:
+    """A hand on a bone that swings from in front of the body (time 0) to behind it (time 1)."""
     skeleton = Skeleton((Bone("body", length=10.0), Bone("arm", parent="body", head=(0.0, 0.0, 0.0), length=40.0,
                                                            direction=(0.0, 0.0, 1.0))))
     swing = SkeletonAnimation((BoneTrack("arm", (RotationKey(0.0, axis_angle((0, 1, 0), 0.0)),
@@ -66,7 +66,11 @@ def test_order_follows_the_bones_depth() -> None:
                   bone=Attachment("body"))
     hand = Stroke("hand", (KeyDrawing(0, 0, blob(8, 8)), KeyDrawing(90, 0, blob(8, 8, (40, 0)))), derive=OFF,
                   bone=Attachment("arm"))
-    m = Model((hand, body), skeleton=skeleton, animation=swing)
+    return Model((hand, body), skeleton=skeleton, animation=swing, bone_overrides=overrides)  # type: ignore[arg-type]
+
+
+def test_order_follows_the_bones_depth() -> None:
+    m = swinging_hand()
     assert m.pose(0, 0, time=0.0).order == ["body", "hand"]  # in front
     assert m.pose(0, 0, time=1.0).order == ["hand", "body"]  # swung round behind
 
@@ -83,19 +87,9 @@ def test_an_override_puts_one_bone_in_front_where_they_cross() -> None:
     """The hand swings behind the body; an override keeps it in front from time 0.5 on, in every view."""
     from twofold.skeleton import BoneOrderOverride
 
-    skeleton = Skeleton((Bone("body", length=10.0), Bone("arm", parent="body", head=(0.0, 0.0, 0.0), length=40.0,
-                                                           direction=(0.0, 0.0, 1.0))))
-    swing = SkeletonAnimation((BoneTrack("arm", (RotationKey(0.0, axis_angle((0, 1, 0), 0.0)),
-                                                  RotationKey(1.0, axis_angle((0, 1, 0), 180.0)))),))
-    body = Stroke("body", (KeyDrawing(0, 0, blob(40, 60)), KeyDrawing(90, 0, blob(30, 60))), derive=OFF,
-                  bone=Attachment("body"))
-    hand = Stroke("hand", (KeyDrawing(0, 0, blob(8, 8)), KeyDrawing(90, 0, blob(8, 8, (40, 0)))), derive=OFF,
-                  bone=Attachment("arm"))
-    override = BoneOrderOverride("arm", "body", time_range=(0.5, 1.0), id="hand-in-front")
-    m = Model((hand, body), skeleton=skeleton, animation=swing, bone_overrides=(override,))
+    m = swinging_hand((BoneOrderOverride("arm", "body", time_range=(0.5, 1.0), id="hand-in-front"),))
     assert m.pose(0, 0, time=1.0).order == ["body", "hand"]  # the override holds
-    plain = Model((hand, body), skeleton=skeleton, animation=swing)
-    assert plain.pose(0, 0, time=1.0).order == ["hand", "body"]
+    assert swinging_hand().pose(0, 0, time=1.0).order == ["hand", "body"]
     assert m.pose(180, 0, time=0.25).order == ["hand", "body"]  # outside its time range, depth decides
     with pytest.raises(ModelError, match="no bone 'leg'"):
-        Model((hand, body), skeleton=skeleton, bone_overrides=(BoneOrderOverride("leg", "body"),)).pose(0, 0)
+        swinging_hand((BoneOrderOverride("leg", "body"),)).pose(0, 0)

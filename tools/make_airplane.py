@@ -51,6 +51,7 @@ from shapely.geometry import LineString, MultiPoint, Polygon
 from shapely.ops import unary_union
 
 import twofold
+from twofold.evaluate.views import rotation_of_view
 from twofold import (Canvas, DeriveSwitches, ExtremeFrame, KeyDrawing, KochanekBartels, Metadata, Model, Region,
                      Stroke, Style, VisibilityRule)
 from twofold.evaluate.correspondence import best_order
@@ -86,17 +87,9 @@ SKY = "#e3f2fd"
 # views
 
 
-def rotation(yaw_deg: float, pitch_deg: float) -> np.ndarray:
-    """R = Rx(pitch)·Ry(yaw), as in DESIGN.md; its last row is the direction to the viewer."""
-    a, b = math.radians(yaw_deg), math.radians(pitch_deg)
-    ry = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
-    rx = np.array([[1, 0, 0], [0, math.cos(b), -math.sin(b)], [0, math.sin(b), math.cos(b)]])
-    return rx @ ry
-
-
 def project(points, view: tuple[float, float]) -> np.ndarray:
     """Images (K, 2) in pixels of object points (K, 3) in ``view``."""
-    return SCALE * np.asarray(points, float).reshape(-1, 3) @ rotation(*view)[:2].T
+    return SCALE * np.asarray(points, float).reshape(-1, 3) @ rotation_of_view(*view)[:2].T
 
 
 def signed_area(q: np.ndarray) -> float:
@@ -414,7 +407,7 @@ def roundel(side: int) -> Stroke:
         outline = disc(centre, ROUNDEL_R, v, normal=normal)
         pts = ray_points(outline, n)
         c = project(centre, v)[0]
-        if float(normal @ rotation(*v)[2]) > 0.2:  # it faces the viewer
+        if float(normal @ rotation_of_view(*v)[2]) > 0.2:  # it faces the viewer
             widths = ROUNDEL_RING_PX * np.linalg.norm(pts - c, axis=1) / (SCALE * ROUNDEL_R)
         else:
             toward = -1.0 if (side < 0) == (abs(v[0]) <= 90) else 1.0  # the rim where it went out of sight
@@ -475,7 +468,7 @@ def fin() -> Stroke:
 
     keys: list[KeyDrawing] = []
     for v in VIEWS:
-        toward_x = float(rotation(*v)[2][0])
+        toward_x = float(rotation_of_view(*v)[2][0])
         if abs(toward_x) > 1e-6:
             keys.append(drawing(v, toward_x < 0))
             continue

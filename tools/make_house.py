@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 import twofold
+from twofold.evaluate.views import rotation_of_view
 from twofold import (Canvas, DeriveSwitches, Group, KeyDrawing, Metadata, Model, OverlapConstraint, Region, Stroke,
                      Style, VisibilityRule)
 
@@ -65,17 +66,9 @@ SLIVER_PX = 1.0
 SLIVER_INSET_PX = 2.0
 
 
-def rotation(yaw_deg: float, pitch_deg: float) -> np.ndarray:
-    """R = Rx(pitch)·Ry(yaw), as in DESIGN.md."""
-    a, b = math.radians(yaw_deg), math.radians(pitch_deg)
-    ry = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
-    rx = np.array([[1, 0, 0], [0, math.cos(b), -math.sin(b)], [0, math.sin(b), math.cos(b)]])
-    return rx @ ry
-
-
 def project(points: np.ndarray, view: tuple[float, float]) -> np.ndarray:
     """Images (K, 2) of object points (K, 3) in ``view``."""
-    return np.asarray(points, float) @ rotation(*view)[:2].T
+    return np.asarray(points, float) @ rotation_of_view(*view)[:2].T
 
 
 def signed_area(q: np.ndarray) -> float:

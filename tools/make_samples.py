@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import twofold
+from twofold.evaluate.views import rotation_of_view
 from twofold import Canvas, DeriveSwitches, Group, KeyDrawing, Metadata, Model, Stroke, Style
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,17 +50,9 @@ LICENSE = "CC0-1.0"
 # drawing helpers
 
 
-def rotation(yaw_deg: float, pitch_deg: float) -> np.ndarray:
-    """R = Rx(pitch)·Ry(yaw), as in DESIGN.md."""
-    a, b = math.radians(yaw_deg), math.radians(pitch_deg)
-    ry = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
-    rx = np.array([[1, 0, 0], [0, math.cos(b), -math.sin(b)], [0, math.sin(b), math.cos(b)]])
-    return rx @ ry
-
-
 def project(p: tuple[float, float, float], view: tuple[float, float]) -> np.ndarray:
     """Image position (2,) of the object point ``p`` in ``view``."""
-    return (rotation(*view) @ np.asarray(p, float))[:2]
+    return (rotation_of_view(*view) @ np.asarray(p, float))[:2]
 
 
 def rot(pts: np.ndarray, deg: float) -> np.ndarray:
@@ -115,7 +108,7 @@ def anchor_of(views: np.ndarray, centres: np.ndarray) -> np.ndarray:
     """The 3D point nearest (least squares) to the view lines through the key centres (Rivers §5.2)."""
     m, b = np.zeros((3, 3)), np.zeros(3)
     for (yaw, pitch), c in zip(views, centres):
-        rows = rotation(yaw, pitch)[:2]
+        rows = rotation_of_view(yaw, pitch)[:2]
         m += rows.T @ rows
         b += rows.T @ c
     return np.linalg.lstsq(m, b, rcond=None)[0]

@@ -458,12 +458,22 @@ class _Bones:
                 if b not in self.rig.index:
                     raise ModelError([("/skeleton/overrides", f"order override {o.label}: no bone {b!r}")])
         self.overrides = model.bone_overrides
+        # the overrides' regions, tested once per pose for all of them (an override without one holds everywhere)
+        self._override_regions = RegionSet([o.region.points for o in self.overrides if o.region is not None])
+        self._region_of = []
+        k = 0
+        for o in self.overrides:
+            self._region_of.append(k if o.region is not None else -1)
+            k += o.region is not None
 
     def override_edges(self, yaw: float, pitch: float, time: float) -> list[tuple[int, int, str]]:
         """(below, above, name) for every stroke pair that an active bone order override puts in order."""
         out: list[tuple[int, int, str]] = []
-        for o in self.overrides:
-            if o.active(yaw, pitch, time):
+        if not self.overrides:
+            return out
+        inside = self._override_regions.contains(yaw, pitch)
+        for o, r in zip(self.overrides, self._region_of, strict=True):
+            if o.active(yaw, pitch, time, in_region=bool(inside[r]) if r >= 0 else None):
                 name = f"bone order override {o.label}"
                 out += [(lo, hi, name) for hi in self.on_bone.get(o.front, []) for lo in self.on_bone.get(o.behind, [])]
         return out

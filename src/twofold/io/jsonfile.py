@@ -322,18 +322,36 @@ def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Proble
     return out
 
 
+def header_problems(doc: Any, format_name: str, version: int, what: str,
+                    other_formats: dict[str, str] | None = None) -> list[Problem]:
+    """The first check of every twofold document: a JSON object of the right format and version.
+
+    ``what`` names the kind in messages ("model", "scene"); ``other_formats`` maps another format's name
+    to a message for a document of that kind given by mistake.
+    """
+    if not isinstance(doc, dict):
+        return [("", f"expected a JSON object with \"format\": \"{format_name}\", found {describe(doc)}")]
+    if doc.get("format") != format_name:
+        given = doc.get("format")
+        hint = (other_formats or {}).get(given) if isinstance(given, str) else None
+        if hint:
+            return [("/format", hint)]
+        found = describe(doc["format"]) if "format" in doc else "no format field"
+        return [("/format", f"not a twofold {what}: expected \"format\": \"{format_name}\", found {found}")]
+    if doc.get("version") != version:
+        v = doc.get("version")
+        if isinstance(v, int) and not isinstance(v, bool) and v > version:
+            reads = f"version {version}" if what == "model" else f"{what} version {version}"
+            return [("/version", f"version {v} is newer than this twofold reads ({reads})")]
+        return [("/version", f"expected version {version}, found {describe(v) if 'version' in doc else 'none'}")]
+    return []
+
+
 def check_document(doc: Any) -> list[Problem]:
     """Every problem of a parsed document, as (JSON pointer, message); empty when valid."""
-    if not isinstance(doc, dict):
-        return [("", f"expected a JSON object with \"format\": \"twofold\", found {describe(doc)}")]
-    if doc.get("format") != FORMAT:
-        found = describe(doc["format"]) if "format" in doc else "no format field"
-        return [("/format", f"not a twofold model: expected \"format\": \"twofold\", found {found}")]
-    if doc.get("version") != VERSION:
-        v = doc.get("version")
-        if isinstance(v, int) and not isinstance(v, bool) and v > VERSION:
-            return [("/version", f"version {v} is newer than this twofold reads (version {VERSION})")]
-        return [("/version", f"expected version {VERSION}, found {describe(v) if 'version' in doc else 'none'}")]
+    header = header_problems(doc, FORMAT, VERSION, "model")
+    if header:
+        return header
     problems = schema_problems(doc, schema())
     if problems:
         return problems

@@ -57,21 +57,22 @@ def _bad(text: str, why: str = "") -> RenderError:
     return RenderError(f"colour {text!r}: {why + '; ' if why else ''}{_EXPECTED}")
 
 
-def _channel(text: str, arg: str) -> float:
+def _fraction(text: str, arg: str, full: float, what: str = "") -> float:
+    """A number or percentage in a colour function, as a fraction of ``full``, clamped to [0, 1]."""
     m = _ARG.fullmatch(arg)
     if m is None:
-        raise _bad(text, f"{arg!r} is not a number or percentage")
-    value = float(m.group(1)) / (100.0 if m.group(2) else 255.0)
-    # CSS clamps out-of-range channels rather than rejecting them
+        raise _bad(text, f"{what}{arg!r} is not a number or percentage")
+    value = float(m.group(1)) / (100.0 if m.group(2) else full)
+    # CSS clamps out-of-range values rather than rejecting them
     return min(1.0, max(0.0, value))
+
+
+def _channel(text: str, arg: str) -> float:
+    return _fraction(text, arg, 255.0)
 
 
 def _alpha(text: str, arg: str) -> float:
-    m = _ARG.fullmatch(arg)
-    if m is None:
-        raise _bad(text, f"alpha {arg!r} is not a number or percentage")
-    value = float(m.group(1)) / (100.0 if m.group(2) else 1.0)
-    return min(1.0, max(0.0, value))
+    return _fraction(text, arg, 1.0, "alpha ")
 
 
 def _parse_function(text: str, body: str) -> RGBA:

@@ -24,7 +24,7 @@ from typing import Any
 from twofold.errors import FileFormatError, ModelError, RenderError
 from twofold.io.atomic import write_text_atomic
 from twofold.io.files import read_input
-from twofold.io.jsonfile import describe, dumps, parse_json, pointer, schema_problems
+from twofold.io.jsonfile import describe, dumps, header_problems, parse_json, pointer, schema_problems
 from twofold.io.jsonfile import load as load_model
 from twofold.model.core import Metadata, Model
 from twofold.scene.camera import Projection
@@ -233,19 +233,11 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
 
 def check_document(doc: Any) -> list[Problem]:
     """Every problem of a parsed scene document that needs no files, as (JSON pointer, message)."""
-    if not isinstance(doc, dict):
-        return [("", f"expected a JSON object with \"format\": \"{FORMAT}\", found {describe(doc)}")]
-    if doc.get("format") != FORMAT:
-        if doc.get("format") == "twofold":
-            return [("/format", "this is a twofold model, not a scene; a scene refers to models in its "
-                                "\"objects\" (see docs/scene-format.md)")]
-        found = describe(doc["format"]) if "format" in doc else "no format field"
-        return [("/format", f"not a twofold scene: expected \"format\": \"{FORMAT}\", found {found}")]
-    if doc.get("version") != VERSION:
-        v = doc.get("version")
-        if isinstance(v, int) and not isinstance(v, bool) and v > VERSION:
-            return [("/version", f"version {v} is newer than this twofold reads (scene version {VERSION})")]
-        return [("/version", f"expected version {VERSION}, found {describe(v) if 'version' in doc else 'none'}")]
+    header = header_problems(doc, FORMAT, VERSION, "scene", {
+        "twofold": "this is a twofold model, not a scene; a scene refers to models in its \"objects\" "
+                   "(see docs/scene-format.md)"})
+    if header:
+        return header
     problems = _schema_problems(doc)
     if problems:
         return problems

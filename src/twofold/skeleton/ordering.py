@@ -62,11 +62,18 @@ class BoneOrderOverride:
     def label(self) -> str:
         return self.id or f"\"{self.front}\" in front of \"{self.behind}\""
 
-    def active(self, yaw_deg: float, pitch_deg: float, time: float) -> bool:
-        """Whether the override holds for the camera view (yaw°, pitch°) at ``time``."""
+    def active(self, yaw_deg: float, pitch_deg: float, time: float, in_region: bool | None = None) -> bool:
+        """Whether the override holds for the camera view (yaw°, pitch°) at ``time``.
+
+        ``in_region``: whether the view is inside the region, when the caller has tested many at once.
+        """
         if self.time_range is not None and not self.time_range[0] <= time <= self.time_range[1]:
             return False
-        return self.region is None or bool(RegionSet([self.region.points]).contains(yaw_deg, pitch_deg)[0])
+        if self.region is None:
+            return True
+        if in_region is None:
+            in_region = bool(RegionSet([self.region.points]).contains(yaw_deg, pitch_deg)[0])
+        return in_region
 
 
 def _override_problem(o: BoneOrderOverride, rig: SkeletonRig) -> str | None:

@@ -44,3 +44,8 @@ class RenderError(TwofoldError):
 
 class ViewError(TwofoldError):
     """A view or time that cannot be posed (pitch outside −90..90, a number that is not finite)."""
+
+
+class SheetError(TwofoldError):
+    """A double-sided sheet that cannot be built or operated on (no closed shape, a fold line that misses
+    the shape, a degenerate region of interest)."""

@@ -284,6 +284,8 @@ class Evaluator:
             frame_weights = (idx[0], w[0])
         extra = self._bones.override_edges(yaw_w, pitch, time) if self._bones is not None else ()
         order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights, extra)
+        if self._bones is not None:
+            warnings = [*warnings, *self._bones.goal_warnings(time)]
         meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
         has_widths = self._has_widths
 
@@ -477,6 +479,14 @@ class _Bones:
                 name = f"bone order override {o.label}"
                 out += [(lo, hi, name) for hi in self.on_bone.get(o.front, []) for lo in self.on_bone.get(o.behind, [])]
         return out
+
+    def goal_warnings(self, time: float) -> list[str]:
+        """A line for each IK goal whose chain cannot reach its target at ``time`` (it stretches toward it)."""
+        if self.sampler is None:
+            return []
+        return [f"IK goal {r.goal}: target ({r.target[0]:g}, {r.target[1]:g}, {r.target[2]:g}) out of reach at "
+                f"time {time:g}; the chain's end stays {r.distance:.3g} short of it"
+                for r in self.sampler.solve(time)[1] if not r.reached]
 
     def frames(self, yaw: float, pitch: float, time: float, weights: ViewWeights | GridWeights,
                stroke_set: NDArray[np.intp], idx: NDArray[np.intp], w: NDArray[np.float64]) -> _BoneFrames:

@@ -9,7 +9,10 @@
   "animation": [{"bone": "arm", "interpolation": "slerp" | "squad",
                  "keys": [{"time": 0, "rotation": [w, x, y, z]}]}],
   "overrides": [{"id": "hand-in-front", "front": "hand", "behind": "hip", "region": [[yaw, pitch], ...],
-                 "time": [start, end]}]
+                 "time": [start, end]}],
+  "ik": [{"id": "reach", "chain": ["upper", "fore"], "solver": "chain" | "two-bone", "bend": [x, y, z],
+          "target": [x, y, z] | {"interpolation": "linear" | "smooth",
+                                 "keys": [{"time": 0, "value": [x, y, z], "easing": "in-out"}]}}]
 }
 stroke: "bone": "arm"  |  {"bones": ["upper", "fore"], "weights": [0.3, 0.7]}
 ```
@@ -54,7 +57,17 @@ def skeleton_from_document(doc: dict[str, Any]):  # noqa: ANN201
     tracks = tuple(BoneTrack(t["bone"], tuple(RotationKey(float(k["time"]), np.array(k["rotation"], float))
                                               for k in t["keys"]), t.get("interpolation", "slerp"))
                    for t in sk.get("animation", []))
-    return skeleton, (SkeletonAnimation(tracks) if tracks else None)
+    goals = goals_from_document(sk.get("ik", []))
+    return skeleton, (SkeletonAnimation(tracks, goals) if tracks or goals else None)
+
+
+def goals_from_document(entries: list[dict[str, Any]]) -> tuple[Any, ...]:
+    """The `twofold.skeleton.goals.IKGoal` of each entry of a skeleton's ``ik`` list."""
+    from twofold.scene.keyframes import track_from_document
+    from twofold.skeleton.goals import IKGoal
+
+    return tuple(IKGoal(tuple(g["chain"]), track_from_document(g["target"]), g.get("solver", "chain"),
+                        tuple(g["bend"]) if "bend" in g else None, g.get("id")) for g in entries)
 
 
 def overrides_from_document(doc: dict[str, Any]) -> tuple[Any, ...]:
@@ -137,10 +150,16 @@ def skeleton_to_document(skeleton, animation, overrides=()) -> dict[str, Any]:  
             entry["name"] = b.name
         bones.append(entry)
     out: dict[str, Any] = {"bones": bones}
-    if animation is not None:
+    if animation is not None and animation.tracks:
         out["animation"] = [{"bone": t.bone, "interpolation": t.interpolation,
                              "keys": [{"time": num(k.time), "rotation": [num(v) for v in k.rotation]} for k in t.keys]}
                             for t in animation.tracks]
+    if animation is not None and animation.goals:
+        from twofold.scene.keyframes import document_from_track
+
+        out["ik"] = [{**({"id": g.id} if g.id is not None else {}), "chain": list(g.chain), "solver": g.solver,
+                      **({"bend": [num(v) for v in g.bend]} if g.bend is not None else {}),
+                      "target": document_from_track(g.target)} for g in animation.goals]
     if overrides:
         out["overrides"] = [{**({"id": o.id} if o.id is not None else {}), "front": o.front, "behind": o.behind,
                              **({"region": [[num(y), num(p)] for y, p in o.region.points]} if o.region is not None else {}),

@@ -29,7 +29,7 @@ from twofold.io.jsonfile import load as load_model
 from twofold.model.core import Metadata, Model
 from twofold.scene.camera import Projection
 from twofold.scene.errors import SceneError
-from twofold.scene.keyframes import Key, Track
+from twofold.scene.keyframes import Track, _num, document_from_track, track_from_document
 
 FORMAT = "twofold-scene"
 VERSION = 1
@@ -294,35 +294,24 @@ def _load_models(doc: dict[str, Any], base: Path) -> tuple[dict[int, Model], lis
     return models, out
 
 
-def _track(value: Any) -> Track:
-    if isinstance(value, dict):
-        keys = tuple(Key(float(k["time"]), tuple(_vector(k["value"])), k.get("easing", "none")) for k in value["keys"])
-        return Track(keys, value.get("interpolation", "linear"))
-    return Track.constant(_vector(value))
-
-
-def _vector(value: Any) -> list[float]:
-    return [float(v) for v in value] if isinstance(value, list) else [float(value)]
-
-
 def scene_from_document(doc: dict[str, Any], models: dict[int, Model]) -> Scene:
     """Build a `Scene` from a document `check_document` accepts and the models of its objects."""
     cam = doc["camera"]
 
     def opt(name: str) -> Track | None:
-        return _track(cam[name]) if name in cam else None
+        return track_from_document(cam[name]) if name in cam else None
 
-    camera = Camera(position=_track(cam["position"]), look_at=opt("look_at"), orientation=opt("orientation"),
+    camera = Camera(position=track_from_document(cam["position"]), look_at=opt("look_at"), orientation=opt("orientation"),
                     roll=opt("roll"), projection=cam.get("projection", "perspective"), fov=opt("fov"),
                     ortho_height=opt("ortho_height"))
     objects = []
     for i, o in enumerate(doc["objects"]):
         objects.append(SceneObject(
             id=o["id"], model=models[i], model_ref=o["model"],
-            position=_track(o.get("position", [0.0, 0.0, 0.0])),
-            orientation=_track(o.get("orientation", [0.0, 0.0, 0.0])),
-            scale=_track(o.get("scale", 1.0)),
-            model_time=_track(o["model_time"]) if "model_time" in o else None))
+            position=track_from_document(o.get("position", [0.0, 0.0, 0.0])),
+            orientation=track_from_document(o.get("orientation", [0.0, 0.0, 0.0])),
+            scale=track_from_document(o.get("scale", 1.0)),
+            model_time=track_from_document(o["model_time"]) if "model_time" in o else None))
     out = doc.get("output", {})
     output = Output(int(out.get("width", DEFAULT_OUTPUT[0])), int(out.get("height", DEFAULT_OUTPUT[1])),
                     out.get("background", "#ffffff"), float(out.get("fps", DEFAULT_FPS)))
@@ -399,28 +388,6 @@ def validate_scene(path: str | os.PathLike[str]) -> list[Problem]:
 
 
 # ---------------------------------------------------------------------------------------------- writing
-
-
-def _num(v: float) -> float | int:
-    f = float(v)
-    return int(f) if f.is_integer() and abs(f) < 2**53 else f
-
-
-def _value(values: tuple[float, ...]) -> Any:
-    return _num(values[0]) if len(values) == 1 else [_num(v) for v in values]
-
-
-def document_from_track(track: Track) -> Any:
-    """A bare value for a constant track, else ``{"interpolation": …, "keys": […]}``."""
-    if track.is_constant:
-        return _value(track.keys[0].value)
-    keys = []
-    for k in track.keys:
-        entry: dict[str, Any] = {"time": _num(k.time), "value": _value(k.value)}
-        if k.easing != "none":
-            entry["easing"] = k.easing
-        keys.append(entry)
-    return {"interpolation": track.interpolation, "keys": keys}
 
 
 def document_from_scene(scene: Scene) -> dict[str, Any]:

@@ -139,6 +139,43 @@ class TrackCurve:
                 + (u3 - u2) * m1)
 
 
+def track_from_document(value: Any) -> Track:
+    """A track from its document form: a bare value (a constant) or ``{"interpolation", "keys"}``.
+
+    The value must already be valid against the schema (numbers, keys with ``time`` and ``value``).
+    """
+    if isinstance(value, dict):
+        keys = tuple(Key(float(k["time"]), tuple(_vector(k["value"])), k.get("easing", "none")) for k in value["keys"])
+        return Track(keys, value.get("interpolation", "linear"))
+    return Track.constant(_vector(value))
+
+
+def _vector(value: Any) -> list[float]:
+    return [float(v) for v in value] if isinstance(value, list) else [float(value)]
+
+
+def _num(v: float) -> float | int:
+    f = float(v)
+    return int(f) if f.is_integer() and abs(f) < 2**53 else f
+
+
+def _value(values: tuple[float, ...]) -> Any:
+    return _num(values[0]) if len(values) == 1 else [_num(v) for v in values]
+
+
+def document_from_track(track: Track) -> Any:
+    """A bare value for a constant track, else ``{"interpolation": …, "keys": […]}``."""
+    if track.is_constant:
+        return _value(track.keys[0].value)
+    keys = []
+    for k in track.keys:
+        entry: dict[str, Any] = {"time": _num(k.time), "value": _value(k.value)}
+        if k.easing != "none":
+            entry["easing"] = k.easing
+        keys.append(entry)
+    return {"interpolation": track.interpolation, "keys": keys}
+
+
 def catmull_rom_velocity(times: NDArray[np.float64], values: NDArray[np.float64]) -> NDArray[np.float64]:
     """Velocity (value per second) at each key of a smooth track: (K, D).
 

@@ -14,7 +14,7 @@ Conventions (twofold's object space: x right, y down, z toward the viewer of the
 - Angles in the public API are degrees; radians only inside the kernels.
 
 Authored data (frozen dataclasses): `Bone`, `Skeleton`, `HingeLimit`, `ConeLimit`, `RotationKey`,
-`BoneTrack`, `SkeletonAnimation`, `Attachment`, `BoneOrderOverride`. Computed state, built once per
+`BoneTrack`, `SkeletonAnimation`, `IKGoal`, `Attachment`, `BoneOrderOverride`. Computed state, built once per
 skeleton and never stored on it: `SkeletonRig` (`rig_for`), `AnimationSampler`, `AttachmentTable`,
 `BoneOrderRules`.
 """
@@ -29,6 +29,7 @@ from twofold.skeleton.attachments import (
 )
 from twofold.skeleton.biped import biped_skeleton
 from twofold.skeleton.bones import Bone, Skeleton
+from twofold.skeleton.goals import GoalReport, IKGoal
 from twofold.skeleton.ik import IKResult, TwoBoneSolution, solve_chain, solve_two_bone, two_bone_ik
 from twofold.skeleton.keyframes import (
     AnimationSampler,
@@ -59,7 +60,9 @@ __all__ = [
     "BoneOrderRules",
     "BoneTrack",
     "ConeLimit",
+    "GoalReport",
     "HingeLimit",
+    "IKGoal",
     "IKResult",
     "RotationKey",
     "Skeleton",

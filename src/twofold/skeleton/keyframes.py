@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from twofold.errors import ModelError, ViewError
 from twofold.skeleton.bones import Skeleton
+from twofold.skeleton.goals import GoalReport, GoalSolverSet, IKGoal, goal_problems
 from twofold.skeleton.kinematics import SkeletonRig, rig_for
 from twofold.skeleton.quaternions import align_signs, quat_normalize, slerp, squad, squad_controls
 
@@ -69,12 +70,17 @@ class BoneTrack:
 
 @dataclass(frozen=True)
 class SkeletonAnimation:
-    """Keyframed pose rotations of some bones of a skeleton; bones without a track stay at rest."""
+    """Keyframed pose rotations of some bones of a skeleton; bones without a track stay at rest.
+
+    ``goals`` are IK goals (`twofold.skeleton.goals.IKGoal`) solved after the tracks, in order.
+    """
 
     tracks: tuple[BoneTrack, ...] = field(default_factory=tuple)
+    goals: tuple[IKGoal, ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "tracks", tuple(self.tracks))
+        object.__setattr__(self, "goals", tuple(self.goals))
 
 
 def _track_problems(k: int, track: BoneTrack, rig: SkeletonRig, seen: dict[str, int]) -> list[tuple[str, str]]:
@@ -121,8 +127,14 @@ class AnimationSampler:
         seen: dict[str, int] = {}
         for k, track in enumerate(animation.tracks):
             problems += _track_problems(k, track, rig, seen)
+        parents = {b: (rig.bone_ids[p] if p >= 0 else None) for b, p in zip(rig.bone_ids, rig.parent, strict=True)}
+        problems += goal_problems(animation.goals, set(rig.bone_ids), parents, place="/ik")
         if problems:
             raise ModelError(problems)
+        self.rig = rig
+        self._goals = GoalSolverSet(animation.goals) if animation.goals else None
+        # the last time solved: a turntable poses many views at one time, and IK is the costly part
+        self._solved: tuple[float, NDArray[np.float64], list[GoalReport]] | None = None
         self.n_bones = rig.n_bones
         tracks = animation.tracks
         n_keys = max((len(t.keys) for t in tracks), default=1)
@@ -147,7 +159,24 @@ class AnimationSampler:
         self._rest = np.tile([1.0, 0.0, 0.0, 0.0], (self.n_bones, 1))
 
     def rotations(self, time: float) -> NDArray[np.float64]:
-        """Every bone's pose rotation at ``time``: (B, 4) unit quaternions in skeleton order."""
+        """Every bone's pose rotation at ``time``: (B, 4) unit quaternions in skeleton order.
+
+        The keyed rotations, then each IK goal's chain moved to its target (see `solve`).
+        """
+        return self.solve(time)[0]
+
+    def solve(self, time: float) -> tuple[NDArray[np.float64], list[GoalReport]]:
+        """The rotations at ``time`` (as `rotations`) and how each IK goal did there."""
+        if self._goals is None:
+            return self.keyed_rotations(time), []
+        if self._solved is not None and self._solved[0] == time:
+            return self._solved[1].copy(), self._solved[2]
+        rotations, reports = self._goals.apply(self.rig, self.keyed_rotations(time), float(time))
+        self._solved = (float(time), rotations, reports)
+        return rotations.copy(), reports
+
+    def keyed_rotations(self, time: float) -> NDArray[np.float64]:
+        """Every bone's pose rotation at ``time`` from the tracks alone, before IK goals."""
         if not math.isfinite(time):
             raise ViewError(f"animation time must be a finite number, got {time!r}")
         out = self._rest.copy()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from twofold.edit import PointGroup, Selection, deform, select_points
+from twofold.edit import PointGroup, Selection, deform, reach, select_points, turn
 from twofold.errors import TwofoldError
 from twofold.evaluate.pose import evaluator_for
 from twofold.model import DeriveSwitches, KeyDrawing, Model, Stroke
@@ -82,3 +82,53 @@ def test_mistakes() -> None:
     mirrored = Model((*m.strokes, Stroke("fore_r", (), mirror_of="fore")))
     with pytest.raises(TwofoldError, match="mirror partner"):
         deform(mirrored, PointGroup(Selection({"fore_r": (0,)}), pivot=(0, 0)), 0, 0)
+
+
+def named_arm(limits: tuple[float, float] | None = None) -> PointGroup:
+    """The arm as a hierarchy: the whole arm turns at the shoulder (−40, 0), the forearm at the elbow."""
+    fore = PointGroup(Selection({"fore": (1, 2)}), pivot=(20.0, 0.0), name="fore", limits=limits)
+    return PointGroup(Selection({"upper": (1, 2), "fore": (0,)}), pivot=(-40.0, 0.0), children=(fore,), name="arm")
+
+
+def test_forward_kinematics_sets_the_named_groups_rotations() -> None:
+    m = arm_model()
+    bent = deform(m, turn(named_arm(), {"arm": 90.0, "fore": -90.0}), 0, 0)
+    ev = evaluator_for(bent)
+    # the arm points down from the shoulder, then the forearm turns back to the right at the elbow
+    np.testing.assert_allclose(ev.control_points("upper", 0, 0), [[-40, 0], [-40, 30], [-40, 60]], atol=1e-9)
+    np.testing.assert_allclose(ev.control_points("fore", 0, 0), [[-40, 60], [-10, 60], [20, 60]], atol=1e-9)
+    with pytest.raises(TwofoldError, match="no group is named 'hand'"):
+        turn(named_arm(), {"hand": 10.0})
+
+
+def test_inverse_kinematics_puts_the_hand_on_the_target_and_keeps_the_arm_joined() -> None:
+    m = arm_model()
+    result = reach(named_arm(), ["arm", "fore"], end=(80.0, 0.0), target=(0.0, 60.0))
+    assert result.reached and result.distance < 1e-3
+    bent = deform(m, result.group, 0, 0)
+    ev = evaluator_for(bent)
+    fore, upper = ev.control_points("fore", 0, 0), ev.control_points("upper", 0, 0)
+    np.testing.assert_allclose(fore[-1], [0.0, 60.0], atol=1e-3)
+    np.testing.assert_allclose(upper[2], fore[0], atol=1e-9)  # joined at the elbow
+    np.testing.assert_allclose(upper[0], [-40, 0], atol=1e-9)  # the shoulder stays
+    # the bones keep their lengths: 60 from shoulder to elbow, 60 from elbow to hand
+    assert np.linalg.norm(fore[0] - upper[0]) == pytest.approx(60, abs=1e-6)
+    assert np.linalg.norm(fore[-1] - fore[0]) == pytest.approx(60, abs=1e-3)
+
+
+def test_reach_respects_the_groups_limits_and_stretches_toward_a_far_target() -> None:
+    # the elbow may only bend between 0° and 45°: the hand cannot fold back to the shoulder
+    result = reach(named_arm(limits=(0.0, 45.0)), ["arm", "fore"], end=(80.0, 0.0), target=(-40.0, 30.0))
+    fore = result.group.children[0]
+    assert 0.0 - 1e-6 <= fore.rotate_deg <= 45.0 + 1e-6
+    assert not result.reached
+    far = reach(named_arm(), ["arm", "fore"], end=(80.0, 0.0), target=(-40.0, 500.0))
+    assert not far.reached
+    np.testing.assert_allclose(far.end, [-40.0, 120.0], atol=1e-2)  # stretched straight toward it
+
+
+def test_reach_names_a_broken_chain() -> None:
+    with pytest.raises(TwofoldError, match="'arm' follows 'fore'"):
+        reach(named_arm(), ["fore", "arm"], end=(80.0, 0.0), target=(0.0, 0.0))
+    with pytest.raises(TwofoldError, match="no group is named 'hand'"):
+        reach(named_arm(), ["arm", "hand"], end=(80.0, 0.0), target=(0.0, 0.0))

@@ -7,6 +7,13 @@ character's anatomy. `deform` applies a group's transforms (translate, rotate ab
 about it) to the interpolated control points of the view and time, and stores the result as key
 drawings there: a drawn key at that view and time is replaced, elsewhere a key is added. Because
 control points move, not pixels, curves that meet stay joined.
+
+Named groups of a hierarchy are driven like the bones of a skeleton (the paper: "a hierarchical model
+of a curve drawing ... controlled with the aid of forward and inverse kinematics tools"): `turn` sets
+the rotations of named groups (forward kinematics); `reach` turns a chain of nested groups so that a
+point carried by the last one lands on a target, by building the chain as a planar skeleton (each
+group a bone from its pivot to the next one's, hinged about the view axis, within the group's
+``limits``) and solving it with the skeleton's IK (`twofold.skeleton.solve_chain`).
 """
 
 from __future__ import annotations
@@ -19,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from twofold.errors import TwofoldError
+from twofold.errors import ModelError, TwofoldError
 from twofold.evaluate.pose import evaluator_for
 from twofold.evaluate.views import view_key
 from twofold.model.core import KeyDrawing, Model
@@ -49,6 +56,10 @@ class PointGroup:
     rotate_deg: float = 0.0
     scale: tuple[float, float] = (1.0, 1.0)
     children: tuple[PointGroup, ...] = field(default=())
+    #: the group's name, by which `turn` and `reach` address it
+    name: str | None = None
+    #: the range ``(min_deg, max_deg)`` that `reach` keeps ``rotate_deg`` in; None: free
+    limits: tuple[float, float] | None = None
 
     def matrix(self) -> NDArray[np.float64]:
         """The transform as a 3×3 matrix on (x, y, 1)."""
@@ -139,3 +150,101 @@ def deform(model: Model, group: PointGroup, yaw: float, pitch: float, time: floa
             keys.append(new)
         strokes[index[sid]] = dataclasses.replace(stroke, keys=tuple(keys))
     return dataclasses.replace(model, strokes=tuple(strokes))
+
+
+def _renamed(group: PointGroup, change: Mapping[str, float], add: bool, seen: set[str]) -> PointGroup:
+    children = tuple(_renamed(c, change, add, seen) for c in group.children)
+    rotate = group.rotate_deg
+    if group.name is not None and group.name in change:
+        seen.add(group.name)
+        rotate = rotate + change[group.name] if add else float(change[group.name])
+    return dataclasses.replace(group, rotate_deg=rotate, children=children)
+
+
+def turn(group: PointGroup, angles: Mapping[str, float]) -> PointGroup:
+    """Forward kinematics: ``group``'s hierarchy with the named groups' ``rotate_deg`` set to ``angles``."""
+    seen: set[str] = set()
+    out = _renamed(group, angles, False, seen)
+    missing = sorted(set(angles) - seen)
+    if missing:
+        raise TwofoldError(f"turn: no group is named {missing[0]!r}")
+    return out
+
+
+def _world(group: PointGroup, parent: NDArray[np.float64], out: dict[str, tuple[PointGroup, NDArray]]) -> None:
+    """Each named group's (group, world matrix) under the current transforms, as `deform` applies them."""
+    m = group.matrix() @ parent
+    if group.name is not None:
+        out[group.name] = (group, m)
+    for child in group.children:
+        moved_pivot = (m @ np.array([*child.pivot, 1.0]))[:2]
+        _world(dataclasses.replace(child, pivot=(float(moved_pivot[0]), float(moved_pivot[1]))), m, out)
+
+
+def _apply(m: NDArray[np.float64], xy: NDArray[np.float64]) -> NDArray[np.float64]:
+    return (m @ np.array([xy[0], xy[1], 1.0]))[:2]
+
+
+@dataclass(frozen=True)
+class ReachResult:
+    """What `reach` made: the turned hierarchy, whether the end reached the target, and where it is."""
+
+    group: PointGroup
+    reached: bool
+    distance: float
+    end: tuple[float, float]
+
+
+def reach(group: PointGroup, chain: Sequence[str], end: tuple[float, float], target: tuple[float, float],
+          tolerance: float = 1e-3) -> ReachResult:
+    """Inverse kinematics: turn the groups of ``chain`` so that ``end`` moves onto ``target``.
+
+    chain : names of nested groups from the outermost to the innermost, each a child of the one before.
+    end : a point (view pixels, as shown now, after the current transforms) carried by the last group,
+        e.g. a fingertip. A target out of reach stretches the chain toward it (``reached`` is False).
+    Each group turns about its pivot as it is now; its ``limits`` bound its ``rotate_deg``.
+    """
+    from twofold.skeleton import Bone, HingeLimit, Skeleton, solve_chain
+
+    if not chain:
+        raise TwofoldError("reach: the chain names no group")
+    world: dict[str, tuple[PointGroup, NDArray]] = {}
+    _world(group, np.eye(3), world)
+    for name in chain:
+        if name not in world:
+            raise TwofoldError(f"reach: no group is named {name!r}")
+    for a, b in zip(chain[:-1], chain[1:]):
+        if not any(c.name == b for c in world[a][0].children):
+            raise TwofoldError(f"reach: group {b!r} follows {a!r} in the chain but is not its child")
+    pivots = [_apply(world[n][1], np.asarray(world[n][0].pivot, float)) for n in chain]
+    joints = [*pivots, np.asarray(end, dtype=float)]
+    bones = []
+    for k, name in enumerate(chain):
+        g = world[name][0]
+        lo, hi = g.limits if g.limits is not None else (-180.0, 180.0)
+        if not lo <= g.rotate_deg <= hi:
+            raise TwofoldError(f"reach: group {name!r} turns {g.rotate_deg:g}°, outside its limits {lo:g}..{hi:g}°")
+        # a planar hinge about the view axis keeps the solution in the picture
+        limit = HingeLimit((0.0, 0.0, 1.0), max(lo - g.rotate_deg, -180.0), min(hi - g.rotate_deg, 180.0))
+        step = joints[k + 1] - joints[k]
+        length = float(np.hypot(*step))
+        direction = (step[0] / length, step[1] / length, 0.0) if length > 1e-12 else (1.0, 0.0, 0.0)
+        head = (float(joints[0][0]), float(joints[0][1]), 0.0) if k == 0 else (0.0, 0.0, 0.0)
+        bones.append(Bone(f"g{k}", parent=None if k == 0 else f"g{k - 1}", head=head, length=length,
+                          direction=direction, limit=limit))
+    try:
+        result = solve_chain(Skeleton(tuple(bones)), [b.id for b in bones], (target[0], target[1], 0.0),
+                             tolerance=tolerance)
+    except ModelError as e:  # a chain the skeleton cannot hold (not expected from the checks above)
+        raise TwofoldError(f"reach: {e}") from e
+    q = result.rotations
+    # each bone turns about z only (its hinge): the quaternion (cos θ/2, 0, 0, sin θ/2)
+    deltas = {name: (math.degrees(2.0 * math.atan2(float(q[k, 3]), float(q[k, 0]))) + 180.0) % 360.0 - 180.0
+              for k, name in enumerate(chain)}
+    turned = _renamed(group, deltas, True, set())
+    after: dict[str, tuple[PointGroup, NDArray]] = {}
+    _world(turned, np.eye(3), after)
+    last = chain[-1]
+    moved_end = _apply(after[last][1] @ np.linalg.inv(world[last][1]), np.asarray(end, float))
+    distance = float(np.hypot(*(moved_end - np.asarray(target, float))))
+    return ReachResult(turned, distance <= tolerance, distance, (float(moved_end[0]), float(moved_end[1])))

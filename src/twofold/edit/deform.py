@@ -228,8 +228,8 @@ def reach(group: PointGroup, chain: Sequence[str], end: tuple[float, float], tar
         limit = HingeLimit((0.0, 0.0, 1.0), max(lo - g.rotate_deg, -180.0), min(hi - g.rotate_deg, 180.0))
         step = joints[k + 1] - joints[k]
         length = float(np.hypot(*step))
-        direction = (step[0] / length, step[1] / length, 0.0) if length > 1e-12 else (1.0, 0.0, 0.0)
-        head = (float(joints[0][0]), float(joints[0][1]), 0.0) if k == 0 else (0.0, 0.0, 0.0)
+        direction = np.array([step[0] / length, step[1] / length, 0.0] if length > 1e-12 else [1.0, 0.0, 0.0])
+        head = np.array([joints[0][0], joints[0][1], 0.0] if k == 0 else [0.0, 0.0, 0.0])
         bones.append(Bone(f"g{k}", parent=None if k == 0 else f"g{k - 1}", head=head, length=length,
                           direction=direction, limit=limit))
     try:

@@ -66,7 +66,8 @@ def model_info(model: Model) -> ModelInfo:
         f"pitch {c.region.points[:, 1].min():g}..{c.region.points[:, 1].max():g}°)"
         for c in model.constraints)
     cycles = tuple(f"at ({y:g}°, {p:g}°) and maybe elsewhere: {w}" for w, (y, p) in constraint_cycles(ev.rules))
-    frames = tuple(f"({f.yaw_deg:g}°, {f.pitch_deg:g}°): {' < '.join(f.order)}" for f in model.extreme_frames)
+    frames = tuple(f"{'part ' + repr(f.part) + ' ' if f.part else ''}({f.yaw_deg:g}°, {f.pitch_deg:g}°): "
+                   f"{' < '.join(f.order)}" for f in model.extreme_frames)
     return ModelInfo(model.metadata.name, tuple(out), groups, tuple(ev.warnings) + cycles, constraints, frames,
                      model.order_source)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -11,7 +12,7 @@ from hypothesis import strategies as st
 
 from twofold.errors import ModelError
 from twofold.evaluate.ordering import frame_order
-from twofold.model import ExtremeFrame, KeyDrawing, Model, Stroke
+from twofold.model import ExtremeFrame, Group, KeyDrawing, Model, Stroke
 
 
 def blob(sid: str, z: float) -> Stroke:
@@ -86,3 +87,46 @@ def test_with_the_grid_scheme_frame_orders_switch_at_the_grid_midlines() -> None
     for pitch in (0.0, -10.0, -20.0, -30.0):
         assert m.pose(44, pitch).order == ["c", "b", "a"], pitch
         assert m.pose(46, pitch).order == ["a", "c", "b"], pitch
+
+
+def hand_with_fingers() -> Model:
+    """A palm in front of a body (anchors decide those), and three fingers whose order a part's frames give."""
+    body = blob("body", -60)
+    palm = blob("palm", 0)
+    # the anchors would stack the fingers f1 < f2 < f3 from the side; the part's frames say otherwise
+    fingers = [blob(f"f{i}", 10.0 * i) for i in (1, 2, 3)]
+    frames = (ExtremeFrame(0, 0, ("f3", "f2", "f1"), part="fingers"),
+              ExtremeFrame(90, 0, ("f2", "f1", "f3"), part="fingers"))
+    return Model((body, palm, *fingers), groups=(Group("fingers", ("f1", "f2", "f3")),), extreme_frames=frames)
+
+
+def test_a_part_takes_its_order_from_its_own_frames_and_keeps_its_places() -> None:
+    m = hand_with_fingers()
+    anchors_only = dataclasses.replace(m, extreme_frames=())
+    for yaw in np.arange(0.0, 90.01, 5.0):
+        if yaw == 45:
+            continue
+        order = m.pose(yaw, 0).order
+        plain = anchors_only.pose(yaw, 0).order
+        part = [s for s in order if s.startswith("f")]
+        assert part == (["f3", "f2", "f1"] if yaw < 45 else ["f2", "f1", "f3"]), yaw
+        # the fingers sit where the anchors put fingers; the other strokes keep their places
+        assert [s.startswith("f") for s in order] == [s.startswith("f") for s in plain]
+        assert [s for s in order if not s.startswith("f")] == [s for s in plain if not s.startswith("f")]
+
+
+@pytest.mark.parametrize("frame, needle", [
+    (ExtremeFrame(0, 0, ("f1", "f2"), part="fingers"), "misses 1 stroke: 'f3'"),
+    (ExtremeFrame(0, 0, ("f1", "f2", "f3", "palm"), part="fingers"), "'palm' is not in the group 'fingers'"),
+    (ExtremeFrame(0, 0, ("f1", "f2", "f3"), part="toes"), "no group has the id 'toes'"),
+])
+def test_bad_frames_of_a_part_are_model_errors(frame: ExtremeFrame, needle: str) -> None:
+    m = dataclasses.replace(hand_with_fingers(), extreme_frames=(frame,))
+    with pytest.raises(ModelError, match=needle):
+        m.pose(0, 0)
+
+
+def test_frames_of_parts_only_cannot_order_the_whole_model() -> None:
+    m = dataclasses.replace(hand_with_fingers(), order_source="extreme-frames")
+    with pytest.raises(ModelError, match="none of the whole model"):
+        m.pose(0, 0)

@@ -118,16 +118,32 @@ def frame_order(ranks: NDArray[np.intp], frames: NDArray[np.intp], weights: NDAr
     return [int(i) for i in np.lexsort((borda, -score))]
 
 
+def place_parts(order: list[int], parts: Sequence[Sequence[int]]) -> list[int]:
+    """``order`` with each part's members re-stacked in the part's own order, in the places they held.
+
+    The part as a whole keeps its places among the other strokes (the model's order decides those); only
+    who takes which of those places comes from the part's extreme frames.
+    """
+    out = list(order)
+    for members in parts:
+        slots = sorted(i for i, s in enumerate(out) if s in set(members))
+        for slot, s in zip(slots, members, strict=True):
+            out[slot] = s
+    return out
+
+
 def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, rules: OrderRules | None = None,
                 previous: Sequence[int] | None = None,
                 frame_weights: tuple[NDArray[np.intp], NDArray[np.float64]] | None = None,
-                extra: Sequence[tuple[int, int, str]] = ()) -> tuple[list[int], list[str]]:
+                extra: Sequence[tuple[int, int, str]] = (),
+                parts: Sequence[Sequence[int]] = ()) -> tuple[list[int], list[str]]:
     """The shown strokes of a view, back to front, and the warnings of this view.
 
     depth : (S,) the anchors' depths in the view; ``previous``: the previous frame's order, if any;
     ``frame_weights``: the extreme frames blended in the view and their weights, for a model whose
     order comes from extreme frames. ``extra``: further active constraints (below, above, name), added
-    after the model's own (bone order overrides).
+    after the model's own (bone order overrides). ``parts``: the members of each part that has extreme
+    frames of its own, in the order its frames give here (`place_parts`).
     """
     band = rules.hysteresis_px if rules is not None else 0.0
     if frame_weights is not None and rules is not None and rules.frame_ranks is not None:
@@ -136,6 +152,8 @@ def paint_order(depth: NDArray[np.float64], yaw_deg: float, pitch_deg: float, ru
         order = hysteresis_order(depth, previous, band)
     else:
         order = depth_order(depth).tolist()
+    if parts:
+        order = place_parts(order, parts)
     if rules is None or (rules.trivial and not extra):
         return order, []
     warnings: list[str] = []

@@ -34,7 +34,7 @@ from twofold.evaluate.anchors import normal_equations, solve_anchors
 from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys
 from twofold.evaluate.boolean import BooleanPlan, OutlineBatch, rings_of, rings_to_bezier
-from twofold.evaluate.ordering import OrderRules, paint_order
+from twofold.evaluate.ordering import OrderRules, frame_order, paint_order
 from twofold.evaluate.outline import width_outline
 from twofold.evaluate.regions import RegionSet
 from twofold.evaluate.views import rot2, rotation, rotation_of_view, view_key, wrap_yaw_scalar
@@ -42,7 +42,7 @@ from twofold.evaluate.grid import GridWeights
 from twofold.evaluate.weights import ViewWeights
 from twofold.frame import Drawable, Frame
 from twofold.io.jsonfile import check_model
-from twofold.model.core import KeyDrawing, Model, Stroke
+from twofold.model.core import ExtremeFrame, KeyDrawing, Model, Stroke
 
 
 #: points per cubic segment of an operand's outline in a Boolean operation
@@ -228,11 +228,20 @@ class Evaluator:
                                           self._index, by_name)
         self._bones = _compile_bones(model, strokes)
         self._frame_views: ViewWeights | GridWeights | None = None
+        whole = [f for f in model.extreme_frames if f.part is None]
         if model.order_source == "extreme-frames":
-            # the frames' orders are weighted by the model's own view scheme (linear: votes need weights ≥ 0)
-            frame_views = [np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg] for f in model.extreme_frames])]
-            self._frame_views = (GridWeights(frame_views) if model.view_interpolation == "grid"
-                                 else ViewWeights(frame_views))
+            self._frame_views = _frame_weights(model, whole)
+        # parts with frames of their own: (members, (F, M) ranks among the members, the frames' weights)
+        self._parts: list[tuple[NDArray[np.intp], NDArray[np.intp], ViewWeights | GridWeights]] = []
+        by_part: dict[str, list[ExtremeFrame]] = {}
+        for f in model.extreme_frames:
+            if f.part is not None:
+                by_part.setdefault(f.part, []).append(f)
+        for part_frames in by_part.values():
+            first = part_frames[0].order
+            part_members = np.array([self._index[sid] for sid in first], dtype=np.intp)
+            ranks = np.array([[list(f.order).index(sid) for sid in first] for f in part_frames], dtype=np.intp)
+            self._parts.append((part_members, ranks, _frame_weights(model, part_frames)))
         self._outlines = OutlineBatch(self.booleans.operands, self._out_off, [s.closed for s in strokes],
                                       BOOLEAN_SAMPLES_PER_SEGMENT)
         self._half = complex(model.canvas.width / 2.0, model.canvas.height / 2.0)
@@ -283,7 +292,11 @@ class Evaluator:
             idx, w = self._frame_views.query(yaw_w, pitch)
             frame_weights = (idx[0], w[0])
         extra = self._bones.override_edges(yaw_w, pitch, time) if self._bones is not None else ()
-        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights, extra)
+        parts = []
+        for members, ranks, views in self._parts:
+            idx, w = views.query(yaw_w, pitch)
+            parts.append(members[frame_order(ranks, idx[0], w[0])].tolist())
+        order, warnings = paint_order(depth, yaw_w, pitch, self.rules, before, frame_weights, extra, parts)
         if self._bones is not None:
             warnings = [*warnings, *self._bones.goal_warnings(time)]
         meta, off, booleans, outlines = self._meta, self._out_off, self.booleans, self._outlines
@@ -519,6 +532,12 @@ def _compile_bones(model: Model, strokes: tuple[Stroke, ...]) -> _Bones | None:
     return _Bones(model, strokes)
 
 
+def _frame_weights(model: Model, frames: list[ExtremeFrame]) -> ViewWeights | GridWeights:
+    """The weights of extreme frames' views, by the model's own view scheme (linear: votes need weights ≥ 0)."""
+    views = [np.array([[wrap_yaw_scalar(f.yaw_deg), f.pitch_deg] for f in frames])]
+    return GridWeights(views) if model.view_interpolation == "grid" else ViewWeights(views)
+
+
 def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
     """Strokes with each mirror partner given its source's keys mirrored in the plane x = 0.
 
@@ -554,8 +573,8 @@ def _order_rules(model: Model, strokes: tuple[Stroke, ...], index: dict[str, int
         visibility=tuple((i, r.visible) for i, r in rules),
         regions=regions,
         hysteresis_px=model.depth_hysteresis_px,
-        frame_ranks=(np.array([[list(f.order).index(s.id) for s in strokes] for f in model.extreme_frames],
-                              dtype=np.intp) if model.order_source == "extreme-frames" else None),
+        frame_ranks=(np.array([[list(f.order).index(s.id) for s in strokes] for f in model.extreme_frames
+                               if f.part is None], dtype=np.intp) if model.order_source == "extreme-frames" else None),
     )
 
 

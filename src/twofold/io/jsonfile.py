@@ -289,30 +289,41 @@ def _reference_problems(doc: dict[str, Any], ids: dict[str, int]) -> list[Proble
         if loop:
             chain = " -> ".join(repr(strokes[i]["id"]) for i in [*loop, loop[0]])
             out.append((f"/strokes/{loop[0]}/{field_name}", f"{what} form a cycle: {chain}"))
-    frames_seen: dict[tuple[float, float], int] = {}
+    frames_seen: dict[tuple[str | None, float, float], int] = {}
+    groups = {g["id"]: g for g in doc.get("groups", [])}
     for fi, f in enumerate(doc.get("extreme_frames", [])):
         where = f"/extreme_frames/{fi}"
-        view = view_key(f["yaw"], f["pitch"])
+        part = f.get("part")
+        if part is not None and part not in groups:
+            out.append((f"{where}/part", f"no group has the id {part!r}"))
+            continue
+        view = (part, *view_key(f["yaw"], f["pitch"]))
         if view in frames_seen:
-            out.append((where, f"a second extreme frame at ({f['yaw']:g}°, {f['pitch']:g}°): "
+            whose = f" of part {part!r}" if part is not None else ""
+            out.append((where, f"a second extreme frame{whose} at ({f['yaw']:g}°, {f['pitch']:g}°): "
                                f"/extreme_frames/{frames_seen[view]} is there already"))
         frames_seen.setdefault(view, fi)
+        members = [s["id"] for s in strokes] if part is None else list(groups[part]["strokes"])
         listed: dict[str, int] = {}
         for oi, sid in enumerate(f["order"]):
             if sid not in ids:
                 out.append((f"{where}/order/{oi}", f"no stroke has the id {sid!r}"))
+            elif part is not None and sid not in members:
+                out.append((f"{where}/order/{oi}", f"{sid!r} is not in the group {part!r} this frame orders"))
             elif sid in listed:
                 out.append((f"{where}/order/{oi}", f"{sid!r} is listed twice (first at /order/{listed[sid]})"))
             listed.setdefault(sid, oi)
-        missing = [s["id"] for s in strokes if s["id"] not in listed]
+        missing = [sid for sid in members if sid not in listed]
         if missing:
             out.append((f"{where}/order", f"the drawing order misses {len(missing)} stroke"
                                           f"{'s' if len(missing) > 1 else ''}: {', '.join(map(repr, missing))}"))
     interp = doc.get("interpolation", {})
     if interp.get("curve") == "cubic" and interp.get("views", "delaunay") != "grid":
         out.append(("/interpolation/curve", "a cubic runs along the axes of the grid scheme: set \"views\": \"grid\""))
-    if doc.get("ordering", {}).get("source") == "extreme-frames" and not doc.get("extreme_frames"):
-        out.append(("/ordering/source", "the order comes from extreme frames, but the model has none"))
+    if doc.get("ordering", {}).get("source") == "extreme-frames" and not any(
+            "part" not in f for f in doc.get("extreme_frames", [])):
+        out.append(("/ordering/source", "the order comes from extreme frames, but the model has none of the whole "
+                                        "model (frames of a part order only their part)"))
     for ci, c in enumerate(doc.get("constraints", [])):
         for end in ("above", "below"):
             if c[end] not in ids:
@@ -397,7 +408,7 @@ def model_from_document(doc: dict[str, Any]) -> Model:
                                           c.get("id")) for c in doc.get("constraints", []))
     ordering = doc.get("ordering", {})
     hysteresis = float(ordering.get("hysteresis", DEFAULT_HYSTERESIS_PX))
-    frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]))
+    frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]), f.get("part"))
                    for f in doc.get("extreme_frames", []))
     skeleton, animation = skeleton_from_document(doc)
     return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
@@ -474,7 +485,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
              "region": _region(c.region)}
             for c in model.constraints
         ],
-        "extreme_frames": [{"yaw": _num(f.yaw_deg), "pitch": _num(f.pitch_deg), "order": list(f.order)}
+        "extreme_frames": [{"yaw": _num(f.yaw_deg), "pitch": _num(f.pitch_deg), "order": list(f.order),
+                            **({"part": f.part} if f.part is not None else {})}
                            for f in model.extreme_frames],
         **({"skeleton": skeleton_to_document(model.skeleton, model.animation, model.bone_overrides)}
            if model.skeleton is not None else {}),

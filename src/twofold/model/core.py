@@ -187,11 +187,16 @@ class ExtremeFrame:
 
     ``order`` lists every stroke id of the model, back to front, as the artist stacked them in the view
     (yaw°, pitch°). The shapes in that view are the strokes' own key drawings there.
+
+    A frame of a ``part`` (a group id) orders only that group's strokes: it lists each member once, and
+    the part's frames then decide the members' order among themselves in every view, in the places the
+    model's order gives the members.
     """
 
     yaw_deg: float
     pitch_deg: float
     order: tuple[str, ...]
+    part: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "order", tuple(self.order))

@@ -144,7 +144,8 @@ def deform(model: Model, group: PointGroup, yaw: float, pitch: float, time: floa
         new = KeyDrawing(here[0], here[1], pts, float(time), template.sharp, template.tension, template.widths)
         for k, key in enumerate(keys):
             if view_key(key.yaw_deg, key.pitch_deg) == here and key.time == time:
-                keys[k] = dataclasses.replace(new, sharp=key.sharp, tension=key.tension, widths=key.widths)
+                keys[k] = dataclasses.replace(new, sharp=key.sharp, tension=key.tension, widths=key.widths,
+                                              normals=key.normals)
                 break
         else:
             keys.append(new)

@@ -12,6 +12,15 @@ tension 1 everywhere the interpolating four-point scheme, whose curve passes thr
 mixed tensions pull the curve toward some points only. Open curves keep their end points. The refined
 polygon is drawn with straight segments.
 
+Normal interpolation: a control point may prescribe the curve's normal there. It is carried as the
+angle from the control polygon's direction at the point, (P[i+1] − P[i−1]), to the wanted tangent
+line, so that it turns and mirrors with the drawing (`normal_offsets`). After each refinement step
+the two neighbours a, b of the point's descendant v (new edge points, so the change stays local to
+the point's own segments) are moved by ±(T − T'),
+where T = (b − a)/2 is the polygon's tangent at v and T' its projection on the wanted line: their sum,
+hence the B-spline limit point (a + 4v + b)/6, is kept, and the limit tangent (b − a) lies on the line.
+At an open end, the one neighbour is projected onto the line through the end.
+
 Every curve leaves here in the layout of `twofold.frame.Drawable`.
 """
 
@@ -130,6 +139,58 @@ def subdivision_matrix(n: int, closed: bool, tension: NDArray[np.float64] | None
     return total
 
 
+def polygon_directions(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """The control polygon's direction at each point (..., N, 2): P[i+1] − P[i−1], one-sided at open ends."""
+    prev, nxt, _ = spline_neighbours(points.shape[-2], closed)
+    return points[..., nxt, :] - points[..., prev, :]
+
+
+def normal_offsets(points: NDArray[np.float64], normals_deg: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
+    """Prescribed normals (N,) in degrees (NaN: free) as offsets (N,) in radians from the polygon's direction.
+
+    The offset is the angle from the polygon's direction at the point to the wanted tangent line (the
+    normal turned by −90°), in (−π/2, π/2]: a line has no sign. NaN where free or where the polygon has no
+    direction (coinciding neighbours).
+    """
+    d = polygon_directions(np.asarray(points, float), closed)
+    chord = np.arctan2(d[..., 1], d[..., 0])
+    tangent = np.radians(np.asarray(normals_deg, float)) - np.pi / 2
+    off = (tangent - chord + np.pi / 2) % np.pi - np.pi / 2
+    return np.where(np.hypot(d[..., 0], d[..., 1]) > 1e-12, off, np.nan)
+
+
+def _hold_tangents(q: NDArray[np.float64], at: NDArray[np.intp], lines: NDArray[np.float64],
+                   closed: bool) -> None:
+    """Turn the polygon ``q`` (M, 2) at vertices ``at`` so that its tangent there lies on ``lines`` (K, 2)."""
+    m = len(q)
+    for k, u in zip(at.tolist(), lines, strict=True):
+        if not closed and k in (0, m - 1):
+            j = 1 if k == 0 else m - 2
+            q[j] = q[k] + float((q[j] - q[k]) @ u) * u
+            continue
+        a, b = (k - 1) % m, (k + 1) % m
+        t = (q[b] - q[a]) / 2.0
+        off_line = t - float(t @ u) * u
+        q[a] += off_line
+        q[b] -= off_line
+
+
+def _subdivide_with_normals(points: NDArray[np.float64], closed: bool, tension: NDArray[np.float64],
+                            offsets: NDArray[np.float64], levels: int = SUBDIVISION_LEVELS) -> NDArray[np.float64]:
+    """One key's refined polygon (M, 2) under its prescribed normals (see the module notes)."""
+    held = np.flatnonzero(np.isfinite(offsets))
+    d = polygon_directions(points, closed)[held]
+    angle = np.arctan2(d[:, 1], d[:, 0]) + offsets[held]
+    lines = np.c_[np.cos(angle), np.sin(angle)]
+    q = np.array(points, dtype=np.float64)
+    t = tension
+    for level in range(1, levels + 1):
+        step, t = _subdivide_once(len(t), closed, t)
+        q = step @ q
+        _hold_tangents(q, held * 2**level, lines, closed)
+    return q
+
+
 def polyline_to_bezier(points: NDArray[np.float64], closed: bool) -> NDArray[np.float64]:
     """A polygon (..., K, 2) as straight cubic segments in Drawable layout."""
     nxt = np.roll(points, -1, axis=-2) if closed else points[..., 1:, :]
@@ -140,10 +201,23 @@ def polyline_to_bezier(points: NDArray[np.float64], closed: bool) -> NDArray[np.
 
 
 def subdivision_to_bezier(points: NDArray[np.float64], closed: bool,
-                          tension: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
-    """Subdivision control points (..., N, 2) with tensions (..., N) as Bézier control polygons."""
+                          tension: NDArray[np.float64] | None = None,
+                          offsets: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+    """Subdivision control points (..., N, 2) with tensions (..., N) as Bézier control polygons.
+
+    offsets : (..., N) prescribed normals as `normal_offsets` (NaN: free), or None.
+    """
     pts = np.asarray(points, dtype=np.float64)
     n = pts.shape[-2]
+    if offsets is not None and np.isfinite(offsets).any():
+        lead = pts.shape[:-2]
+        flat_p = pts.reshape(-1, n, 2)
+        flat_t = np.broadcast_to(np.zeros(n) if tension is None else np.clip(np.asarray(tension, float), 0, 1),
+                                 (*lead, n)).reshape(-1, n)
+        flat_o = np.broadcast_to(np.asarray(offsets, float), (*lead, n)).reshape(-1, n)
+        refined = np.stack([_subdivide_with_normals(p, closed, t, o)
+                            for p, t, o in zip(flat_p, flat_t, flat_o, strict=True)])
+        return polyline_to_bezier(refined.reshape(*lead, -1, 2), closed)
     if tension is None or np.ndim(tension) == 1:
         refined = subdivision_matrix(n, closed, tension) @ pts
     else:
@@ -156,13 +230,15 @@ def subdivision_to_bezier(points: NDArray[np.float64], closed: bool,
 
 
 def to_bezier(points: NDArray[np.float64], curve: str, closed: bool,
-              sharpness: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+              sharpness: NDArray[np.float64] | None = None,
+              offsets: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
     """Control points of any curve kind (..., N, 2) as Bézier control polygons (..., M, 2).
 
-    ``sharpness`` (..., N) is the spline's sharpness, or the subdivision curve's tension, per point.
+    ``sharpness`` (..., N) is the spline's sharpness, or the subdivision curve's tension, per point;
+    ``offsets`` (..., N) a subdivision curve's prescribed normals (`normal_offsets`; NaN: free).
     """
     if curve == "spline":
         return spline_to_bezier(points, closed, sharpness)
     if curve == "subdivision":
-        return subdivision_to_bezier(points, closed, sharpness)
+        return subdivision_to_bezier(points, closed, sharpness, offsets)
     return np.asarray(points, dtype=np.float64)

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from twofold.evaluate.correspondence import best_order
+from twofold.evaluate.curves import normal_offsets
 from twofold.evaluate.views import is_pole, pole_image_rotation_deg, rot2, view_key, wrap_yaw
 from twofold.model.core import Stroke
 
@@ -50,6 +51,8 @@ class EffectiveKey:
     drawn_index: int
     #: (N,) line widths per point, when the stroke's keys give them
     widths: NDArray[np.float64] | None = None
+    #: (N,) prescribed normals as offsets from the control polygon's direction (radians, NaN: free), or None
+    offsets: NDArray[np.float64] | None = None
 
     @property
     def view(self) -> tuple[float, float]:
@@ -58,7 +61,10 @@ class EffectiveKey:
 
 def _mirror(k: EffectiveKey, yaw: float, pitch: float, source: KeySource) -> EffectiveKey:
     pts = k.points * np.array([-1.0, 1.0])
-    return EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, pts, k.sharpness, source, k.drawn_index, k.widths)
+    # a mirror turns the polygon's direction and the tangent the opposite ways: the offset changes sign
+    offsets = None if k.offsets is None else -k.offsets
+    return EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, pts, k.sharpness, source, k.drawn_index, k.widths,
+                        offsets)
 
 
 def _add(keys: list[EffectiveKey], seen: set[tuple[float, float, float]], key: EffectiveKey) -> None:
@@ -76,7 +82,9 @@ def effective_keys(stroke: Stroke, pole_step_deg: float = POLE_COPY_STEP_DEG) ->
         _add(keys, seen, EffectiveKey(float(wrap_yaw(drawn.yaw_deg)), float(drawn.pitch_deg), float(drawn.time),
                                       np.asarray(drawn.points, dtype=float),
                                       drawn.shape_parameter(stroke.curve), "drawn", i,
-                                      None if drawn.widths is None else np.asarray(drawn.widths, float)))
+                                      None if drawn.widths is None else np.asarray(drawn.widths, float),
+                                      None if drawn.normals is None else
+                                      normal_offsets(drawn.points, drawn.normals, stroke.closed)))
     if stroke.derive.symmetric:
         for k in list(keys):
             y = float(k.yaw_deg)
@@ -102,8 +110,10 @@ def align_keys(keys: list[EffectiveKey], stroke: Stroke,
     out = [] if reference is not None else [keys[0]]
     for k in (keys if reference is not None else keys[1:]):
         order = best_order(ref, k.points, stroke.closed, step, drawn=k.source == "drawn")
+        # walked backwards, the polygon's direction turns by 180°, which the offset of a line does not see
+        offsets = None if k.offsets is None else k.offsets[order]
         out.append(EffectiveKey(k.yaw_deg, k.pitch_deg, k.time, k.points[order], k.sharpness[order],
-                                k.source, k.drawn_index, None if k.widths is None else k.widths[order]))
+                                k.source, k.drawn_index, None if k.widths is None else k.widths[order], offsets))
     return out
 
 
@@ -127,5 +137,5 @@ def pole_copies(keys: list[EffectiveKey], step_deg: float) -> list[EffectiveKey]
                     continue
                 m = rot2(np.radians(pole_image_rotation_deg(pitch, float(d))))
                 out.append(EffectiveKey(float(wrap_yaw(yaw)), pitch, k.time, k.points @ m.T, k.sharpness,
-                                        "pole", k.drawn_index, k.widths))
+                                        "pole", k.drawn_index, k.widths, k.offsets))
     return out

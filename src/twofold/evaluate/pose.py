@@ -86,6 +86,9 @@ class StrokeKeys:
         n_v, n_l = len(self.views), len(layers)
         self.points = np.zeros((n_l, n_v, self.n_points, 2))
         self.sharpness = np.zeros((n_l, n_v, self.n_points))
+        #: prescribed normals (subdivision curves) as offsets, NaN where free; None when no key gives any
+        self.offsets = (np.full((n_l, n_v, self.n_points), np.nan) if any(k.offsets is not None for k in keys)
+                        else None)
         self.has_widths = keys[0].widths is not None
         self.widths = np.zeros((n_l, n_v, self.n_points))
         #: views whose keys are distinct 3D lines for the anchor: drawn and symmetric ones
@@ -98,6 +101,11 @@ class StrokeKeys:
                 lo, hi, a = _time_lerp(times, float(t))
                 self.points[li, v] = (1 - a) * ks[lo].points + a * ks[hi].points
                 self.sharpness[li, v] = (1 - a) * ks[lo].sharpness + a * ks[hi].sharpness
+                if self.offsets is not None:
+                    # a normal held in only one of two keys in time is free between them
+                    o_lo, o_hi = (np.full(self.n_points, np.nan) if k.offsets is None else k.offsets
+                                  for k in (ks[lo], ks[hi]))
+                    self.offsets[li, v] = o_lo if a == 0 else (1 - a) * o_lo + a * o_hi
                 if self.has_widths:
                     w_lo, w_hi = ks[lo].widths, ks[hi].widths
                     assert w_lo is not None and w_hi is not None
@@ -188,7 +196,7 @@ class Evaluator:
             derot = np.einsum("lvab,lvnb->lvna", rot2(-theta), q)
             handles_l.append(derot)  # (L, V, N, 2): the de-rotated control points themselves, for editing            # each key's curve in Bézier form, so posing only blends control polygons: the conversion
             # is linear and commutes with the rotation and translation applied at pose time
-            derot = to_bezier(derot, k.stroke.curve, k.stroke.closed, k.sharpness)
+            derot = to_bezier(derot, k.stroke.curve, k.stroke.closed, k.sharpness, k.offsets)
             if self.auto[i]:
                 views = np.array(k.views, dtype=float)
                 r = rotation(views[:, 0], views[:, 1])  # (V, 3, 3)
@@ -198,6 +206,7 @@ class Evaluator:
             th_l.append(theta)
             d_l.append(derot.reshape(n_l, -1, 2))
             # widths follow the curve like a coordinate of it: the same linear conversion to Bézier form
+            # (prescribed normals only bend the curve; its widths spread as without them)
             as_points = np.stack([k.widths, np.zeros_like(k.widths)], axis=-1)
             wid_l.append(to_bezier(as_points, k.stroke.curve, k.stroke.closed, k.sharpness)[..., 0].reshape(n_l, -1))
         self._slot_base = np.array(slot_base, dtype=np.intp)
@@ -552,7 +561,8 @@ def _with_mirrors(strokes: tuple[Stroke, ...]) -> tuple[Stroke, ...]:
             continue
         src = by_id[s.mirror_of]
         keys = tuple(KeyDrawing(float(wrap_yaw_scalar(-k.yaw_deg)), k.pitch_deg, k.points * np.array([-1.0, 1.0]),
-                                k.time, k.sharp, k.tension, k.widths) for k in src.keys)
+                                k.time, k.sharp, k.tension, k.widths,
+                                None if k.normals is None else 180.0 - k.normals) for k in src.keys)
         out.append(dataclasses.replace(s, keys=keys, closed=src.closed, curve=src.curve, derive=src.derive))
     return tuple(out)
 

@@ -216,6 +216,10 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                 out.append((f"{where}/sharp", f"{len(k['sharp'])} flags, but the key has {n} points"))
             if "tension" in k and len(k["tension"]) != n:
                 out.append((f"{where}/tension", f"{len(k['tension'])} tensions, but the key has {n} points"))
+            if "normals" in k and len(k["normals"]) != n:
+                out.append((f"{where}/normals", f"{len(k['normals'])} normals, but the key has {n} points"))
+            if "normals" in k and curve != "subdivision":
+                out.append((f"{where}/normals", f"normals are for subdivision curves; this stroke is a {curve} curve"))
             if "widths" in k and len(k["widths"]) != n:
                 out.append((f"{where}/widths", f"{len(k['widths'])} widths, but the key has {n} points"))
             if ("widths" in k) != ("widths" in keys[0]):
@@ -384,7 +388,9 @@ def model_from_document(doc: dict[str, Any]) -> Model:
             KeyDrawing(float(k["yaw"]), float(k["pitch"]), np.array(k["points"], dtype=float),
                        float(k.get("time", 0.0)), np.array(k["sharp"], dtype=bool) if "sharp" in k else None,
                        np.array(k["tension"], dtype=float) if "tension" in k else None,
-                       np.array(k["widths"], dtype=float) if "widths" in k else None)
+                       np.array(k["widths"], dtype=float) if "widths" in k else None,
+                       np.array([np.nan if v is None else v for v in k["normals"]], dtype=float)
+                       if "normals" in k else None)
             for k in s.get("keys", [])
         )
         rules = tuple(VisibilityRule(bool(r["visible"]), Region(np.array(r["region"], dtype=float)))
@@ -459,6 +465,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
                 kd["tension"] = [_num(t) for t in k.tension]
             if k.widths is not None:
                 kd["widths"] = [_num(t) for t in k.widths]
+            if k.normals is not None:
+                kd["normals"] = [None if np.isnan(t) else _num(t) for t in k.normals]
             keys.append(kd)
         if keys or s.mirror_of is None:
             entry["keys"] = keys

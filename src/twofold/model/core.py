@@ -77,6 +77,10 @@ class KeyDrawing:
     widths : (N,) float ≥ 0
         Line thickness at each control point (pixels): the line is drawn as a filled outline whose width
         varies along the curve, instead of with the style's constant ``stroke_width``. None: constant.
+    normals : (N,) float, degrees, NaN where free
+        Per control point of a ``subdivision`` stroke: the direction of the curve's normal there (in the
+        view's screen space, from +x toward +y), so that few points give an irregular outline (Di Fiore
+        et al. §3.3, normal interpolation). None: all free.
     """
 
     yaw_deg: float
@@ -86,6 +90,7 @@ class KeyDrawing:
     sharp: NDArray[np.bool_] | None = None
     tension: NDArray[np.float64] | None = None
     widths: NDArray[np.float64] | None = None
+    normals: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _frozen_array(self.points, np.float64, 2))
@@ -97,6 +102,8 @@ class KeyDrawing:
             object.__setattr__(self, "tension", _frozen_array(self.tension, np.float64, 1))
         if self.widths is not None:
             object.__setattr__(self, "widths", _frozen_array(self.widths, np.float64, 1))
+        if self.normals is not None:
+            object.__setattr__(self, "normals", _frozen_array(self.normals, np.float64, 1))
 
     def shape_parameter(self, curve: str) -> NDArray[np.float64]:
         """The per-point float the curve kind uses: sharpness (spline), tension (subdivision), else 0."""
@@ -122,6 +129,8 @@ class KeyDrawing:
             and (self.tension is None or bool(np.array_equal(self.tension, np.asarray(other.tension))))
             and (self.widths is None) == (other.widths is None)
             and (self.widths is None or bool(np.array_equal(self.widths, np.asarray(other.widths))))
+            and (self.normals is None) == (other.normals is None)
+            and (self.normals is None or bool(np.array_equal(self.normals, np.asarray(other.normals), equal_nan=True)))
         )
 
     __hash__ = None  # type: ignore[assignment]

@@ -132,3 +132,38 @@ def test_reach_names_a_broken_chain() -> None:
         reach(named_arm(), ["fore", "arm"], end=(80.0, 0.0), target=(0.0, 0.0))
     with pytest.raises(TwofoldError, match="no group is named 'hand'"):
         reach(named_arm(), ["arm", "hand"], end=(80.0, 0.0), target=(0.0, 0.0))
+
+
+def rolled_hand() -> Model:
+    """A hand on a forearm that turns about the vertical and rolls in the picture between time 0 and 1."""
+    from twofold.skeleton import Attachment, Bone, BoneTrack, RotationKey, Skeleton, SkeletonAnimation, axis_angle
+    from twofold.skeleton.quaternions import quat_multiply
+
+    t = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    palm = np.c_[20 * np.sin(t), 40 - 12 * np.cos(t)]
+    turn = quat_multiply(axis_angle((0, 0, 1), 35.0), axis_angle((0, 1, 0), 30.0))
+    skeleton = Skeleton((Bone("body", length=0.0), Bone("fore", parent="body", length=50.0)))
+    anim = SkeletonAnimation((BoneTrack("fore", (RotationKey(0.0, axis_angle((0, 1, 0), 0.0)),
+                                                  RotationKey(1.0, turn))),))
+    hand = Stroke("hand", (KeyDrawing(0, 0, palm), KeyDrawing(90, 0, palm * [0.3, 1])), derive=OFF,
+                  bone=Attachment("fore"))
+    return Model((hand,), skeleton=skeleton, animation=anim)
+
+
+def test_strokes_on_bones_are_selected_and_deformed_where_they_are_shown() -> None:
+    m = rolled_hand()
+    ev = evaluator_for(m)
+    shown = ev.control_points("hand", 20, 10, time=1.0)
+    frame = m.pose(20, 10, time=1.0)
+    # the points the tool works on are those drawn (the drawable is the spline through them)
+    np.testing.assert_allclose(frame.drawable("hand").points[0] - [m.canvas.width / 2, m.canvas.height / 2],
+                               shown[0], atol=1e-9)
+    sel = select_points(m, 20, 10, time=1.0, rect=tuple(np.r_[shown[0] - 1, shown[0] + 1]))
+    assert dict(sel.points) == {"hand": (0,)}
+    moved = deform(m, PointGroup(sel, pivot=(0.0, 0.0), translate=(6.0, -4.0)), 20, 10, time=1.0)
+    after = evaluator_for(moved).control_points("hand", 20, 10, time=1.0)
+    np.testing.assert_allclose(after[0], shown[0] + [6.0, -4.0], atol=1e-6)
+    np.testing.assert_allclose(after[1:], shown[1:], atol=1e-6)
+    # the key went to the bone's view of that camera, not to the camera's view
+    (new,) = [k for k in moved.stroke("hand").keys if k.time == 1.0]
+    assert (new.yaw_deg, new.pitch_deg) != (20.0, 10.0)

@@ -120,7 +120,8 @@ def deform(model: Model, group: PointGroup, yaw: float, pitch: float, time: floa
     """``model`` with the group's transforms applied in the view (yaw°, pitch°) at ``time``.
 
     Each touched stroke gets a key drawing at that view and time holding its moved control points (a
-    drawn key there is replaced). Raises for a mirror partner: its keys are its source's.
+    drawn key there is replaced); a stroke on a bone gets it at its bone's view of that camera view, so
+    that posing there shows the moved points. Raises for a mirror partner: its keys are its source's.
     """
     ev = evaluator_for(model)
     matrices: dict[str, dict[int, NDArray]] = {}
@@ -138,7 +139,9 @@ def deform(model: Model, group: PointGroup, yaw: float, pitch: float, time: floa
             if not 0 <= i < len(pts):
                 raise TwofoldError(f"deform: stroke {sid!r} has no control point {i}")
             pts[i] = (m @ np.array([pts[i, 0], pts[i, 1], 1.0]))[:2]
-        here = view_key(yaw, pitch)
+        # a stroke on a bone is keyed in its bone's view, where it is drawn from
+        here, to_key = ev.key_space(sid, yaw, pitch, time)
+        pts = to_key(pts)
         keys = list(stroke.keys)
         template = keys[0]
         new = KeyDrawing(here[0], here[1], pts, float(time), template.sharp, template.tension, template.widths)

@@ -25,6 +25,7 @@ import dataclasses
 import math
 import weakref
 from collections import defaultdict
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -338,16 +339,48 @@ class Evaluator:
         at (0, 0), no roll), in the stroke's own curve kind.
 
         By the same rules as posing: the shape a key drawn here would need to reproduce what is shown.
-        This is how a stroke is redrawn in a view where it has no key, or edited there.
+        This is how a stroke is redrawn in a view where it has no key, or edited there. A stroke on a bone
+        is shown where its bone takes it; `key_space` maps such points back to a key of the bone's view.
         """
+        return self._stroke_in_view(stroke_id, yaw, pitch, time)[0]
+
+    def key_space(self, stroke_id: str, yaw: float, pitch: float, time: float = 0.0
+                  ) -> tuple[tuple[float, float], Callable[[NDArray[np.float64]], NDArray[np.float64]]]:
+        """Where a key drawing of what a stroke shows in the view (yaw°, pitch°) at ``time`` goes.
+
+        Returns the key's view and a map from points as `control_points` gives them (N, 2) to that key's
+        points. For most strokes that is the view itself and the identity; a stroke on a bone is keyed at
+        its bone's view of the camera, in the bone's frame, with the bone's roll undone.
+        """
+        _, view, to_key = self._stroke_in_view(stroke_id, yaw, pitch, time)
+        return view, to_key
+
+    def _stroke_in_view(self, stroke_id: str, yaw: float, pitch: float, time: float
+                        ) -> tuple[NDArray[np.float64], tuple[float, float],
+                                   Callable[[NDArray[np.float64]], NDArray[np.float64]]]:
         i = self._index[stroke_id]
-        if self._bones is not None and i in set(self._bones.strokes.tolist()):
-            raise TwofoldError(f"control_points: stroke {stroke_id!r} is on a bone; editing strokes on bones "
-                               "in a camera view is not implemented yet")
         yaw = wrap_yaw_scalar(float(yaw))
         l0, l1, a = _time_lerp(self.layers, time)
         idx, w = self.weights.query(yaw, pitch)
-        idx, w = idx[self._stroke_set[i]], w[self._stroke_set[i]]
+        idx, w = idx.take(self._stroke_set, axis=0), w.take(self._stroke_set, axis=0)
+        placed = self._placed[l0, i] + a * (self._placed[l1, i] - self._placed[l0, i])
+        r = rotation_of_view(yaw, pitch)
+        proj = complex(placed @ (r[0] + 1j * r[1]))
+        # off bones the key is of this very view: it maps to itself
+        roll, key_view, key_proj = 1.0 + 0j, view_key(yaw, pitch), proj
+        if self._bones is not None and self._bones.carries(i):
+            bones = self._bones.frames(yaw, pitch, time, self.weights, self._stroke_set, idx, w)
+            idx, w = bones.idx, bones.w
+            j = int(np.searchsorted(bones.strokes, i))
+            anchor = self.anchors[l0, i] + a * (self.anchors[l1, i] - self.anchors[l0, i])
+            cam = r @ (bones.rotations[j] @ anchor + bones.origins[j])
+            proj = complex(cam[0], cam[1]) * float(self.auto[i])
+            roll = complex(bones.roll[i])
+            key_view = view_key(float(bones.views[i, 0]), float(bones.views[i, 1]))
+            # a key's shape is kept relative to its own view of the anchor, as every key's is
+            rv = rotation_of_view(*key_view)
+            key_proj = complex(anchor @ (rv[0] + 1j * rv[1])) * float(self.auto[i])
+        idx, w = idx[i], w[i]
         slots = self._slot_base[i] + idx
         spins, cen = self._spin[l0][slots], self._cen[l0][slots]
         shapes = self._handles[i][l0][idx]  # (K, N)
@@ -357,11 +390,13 @@ class Evaluator:
             shapes = shapes + a * (self._handles[i][l1][idx] - shapes)
         z = (w * spins).sum()
         spin = z / abs(z) if abs(z) > 1e-12 else 1.0
-        anchor = self._placed[l0, i] + a * (self._placed[l1, i] - self._placed[l0, i])
-        r = rotation_of_view(yaw, pitch)
-        base = (w * cen).sum() + anchor @ (r[0] + 1j * r[1])
-        out = (w[:, None] * shapes).sum(axis=0) * spin + base
-        return np.stack([out.real, out.imag], axis=1)
+        out = ((w[:, None] * shapes).sum(axis=0) * spin + (w * cen).sum()) * roll + proj
+
+        def to_key(points: NDArray[np.float64]) -> NDArray[np.float64]:
+            c = (np.asarray(points, float) @ [1.0, 1j] - proj) / roll + key_proj
+            return np.stack([c.real, c.imag], axis=1)
+
+        return np.stack([out.real, out.imag], axis=1), key_view, to_key
 
     def pose_arrays(self, yaw: float, pitch: float, roll: float, time: float) -> tuple[NDArray, NDArray]:
         """Bézier control points of all strokes in model order (M, 2), canvas pixels, and depths (S,)."""
@@ -449,6 +484,8 @@ class _BoneFrames:
     rotations: NDArray[np.float64]
     origins: NDArray[np.float64]
     roll: NDArray[np.complex128]
+    #: (S, 2) per stroke the view of its bone (yaw°, pitch°) its keys are blended at; NaN off bones
+    views: NDArray[np.float64]
 
 
 class _Bones:
@@ -502,6 +539,11 @@ class _Bones:
                 out += [(lo, hi, name) for hi in self.on_bone.get(o.front, []) for lo in self.on_bone.get(o.behind, [])]
         return out
 
+    def carries(self, stroke: int) -> bool:
+        """Whether stroke ``stroke`` (model index) is on a bone."""
+        k = int(np.searchsorted(self.strokes, stroke))
+        return k < len(self.strokes) and int(self.strokes[k]) == stroke
+
     def goal_warnings(self, time: float) -> list[str]:
         """A line for each IK goal whose chain cannot reach its target at ``time`` (it stretches toward it)."""
         if self.sampler is None:
@@ -520,13 +562,16 @@ class _Bones:
         v_yaw, v_pitch, v_roll = view_of_bone(frame_r[self.first], rotation_of_view(yaw, pitch))
         idx, w = idx.copy(), w.copy()
         roll = np.ones(self.n_strokes, dtype=np.complex128)
+        views = np.full((self.n_strokes, 2), np.nan)
         for group, y, p, rl in zip(self.groups, v_yaw, v_pitch, v_roll, strict=True):
             members = self.strokes[group]
-            gi, gw = weights.query(float(y), float(min(max(p, -90.0), 90.0)))
+            view = (float(wrap_yaw_scalar(float(y))), float(min(max(p, -90.0), 90.0)))
+            gi, gw = weights.query(*view)
             idx[members] = gi.take(stroke_set[members], axis=0)
             w[members] = gw.take(stroke_set[members], axis=0)
             roll[members] = complex(math.cos(math.radians(rl)), math.sin(math.radians(rl)))
-        return _BoneFrames(idx, w, self.strokes, frame_r, frame_o, roll)
+            views[members] = view
+        return _BoneFrames(idx, w, self.strokes, frame_r, frame_o, roll, views)
 
 
 def _compile_bones(model: Model, strokes: tuple[Stroke, ...]) -> _Bones | None:

@@ -49,3 +49,9 @@ class ViewError(TwofoldError):
 class SheetError(TwofoldError):
     """A double-sided sheet that cannot be built or operated on (no closed shape, a fold line that misses
     the shape, a degenerate region of interest)."""
+
+
+class SheetFileError(ProblemsError):
+    """A sheet document that breaks rules of the sheet format: one line per problem, at its JSON pointer."""
+
+    what = "sheet"

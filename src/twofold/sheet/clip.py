@@ -1,0 +1,784 @@
+"""Rolling (Yeh et al. §4.1): the art clipped in the parameter space and mapped back onto the sheet.
+
+The sheet's mesh carries two parameterisations of the same vertices: the front copy in u ∈ [0, 0.5] and
+the back copy in u ∈ [0.5, 1], v ∈ [0, 1] for both (Fig. 3–4). The art of each side is carried once
+from the rest mesh into its copy (`art_to_uv`): the front and back side by side make one *strip*. Rolling
+slides a clipping window of width 0.5 along the strip and shows what is inside it on the sheet.
+
+What is decided here:
+
+- **The window.** ``roll_window(amount)`` is u ∈ [s, s + 0.5] with s = 0.5·amount: amount 0 shows the
+  front only, amount 1 the back only, and in between the front leaves on the u = 0 side while the back
+  comes in on the u = 0.5 side. The window reaches past v ∈ [0, 1] (−0.5..1.5): it clips in u only, so
+  that art touching the top or bottom of the parameter rectangle is not clipped for nothing.
+- **Window to sheet.** The window's content is laid on the sheet with its start on the sheet's u = 0
+  side and its end on the u = 0.5 side: t = (u − s)/0.5 ∈ [0, 1] across the window, and the sheet's
+  u′ = 0.5·t (`sheet_u`). The picture is the strip seen through the sliding window, stretched back onto
+  the shape through the front copy of the mesh (`map_to_screen`). With a back copy uv_back = uv_front +
+  (0.5, 0), amount 1 shows the back laid on the front's side (`twofold.sheet.art.mirrored`) exactly
+  where it lies: the back seen through the paper, fitting the front's silhouette, which rolling never
+  changes.
+- **Cylinder.** An optional depth cue (Fig. 4, left and bottom right): within the window the strip runs
+  over the visible half of a cylinder seen from the front, so t is placed where a point at angle π·t on
+  the cylinder projects: u′ = 0.5·((1 − k)·t + k·(1 − cos πt)/2), with strength k ∈ [0, 1]. Content
+  near the window's edges is compressed like the sides of a turning drum (du′/dt = 0.5·(1 − k) there),
+  content in the middle stretched (0.5·(1 + k·(π/2 − 1))); u′ stays monotone, so nothing folds over.
+- **Shading.** ShadingMap(u′) = 1 − 2(2u′ − 0.5)² on the sheet's u′ ∈ [0, 0.5] (`shading_map`): 1 in the
+  middle, 0.5 at the edges. twofold's renderers paint flat vector fills, so the map is drawn as
+  ``bands`` vertical bands of the sheet's parameter rectangle (`shading_bands`), each black with opacity
+  strength·(1 − ShadingMap(u′)) at its middle, mapped through the mesh like the art and painted over it:
+  black at opacity 1 − b over a colour c gives b·c, the map's brightness. The bands cover the parameter
+  rectangle, which the mesh maps onto the sheet; `RollingArt` clips them further to where the window
+  shows paint, so that the background in a card's rounded corners or beside a smaller back stays clean.
+- **Clipping** is depth-first over the art's tree (`clip_tree`): a group or shape whose box lies inside
+  the window is kept untouched, one whose box lies outside is dropped, and only shapes whose boxes
+  straddle the window's edge are intersected with it, all in one vectorised shapely (GEOS) call — an
+  exact polygon clipper standing in for Vatti's (GEOS's rectangle clipper for the roll window). The
+  tree keeps its groups (Fig. 5, right). A clipped fill keeps its area and loses its stroke on the
+  cut: its outline is clipped as lines.
+- **Mapping** through a mesh (`MeshLocator`) is barycentric: each point is located in a triangle of one
+  triangulation and the same weights are applied to the vertices' positions in the other. Points just
+  outside the mesh (the silhouette's curve between mesh vertices, flattening error) snap to the closest
+  point of the nearest triangle. Long segments are first split (`densify`) so that straight art edges
+  follow the mesh's bends instead of cutting across triangles.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import shapely
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
+
+from twofold.errors import SheetError
+from twofold.evaluate.curves import polyline_to_bezier
+from twofold.frame import Drawable
+from twofold.model.core import Style
+from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, replace_points, tree_points
+
+__all__ = [
+    "ClipStats",
+    "MeshLocator",
+    "RollingArt",
+    "art_to_uv",
+    "clip_tree",
+    "densify",
+    "map_to_screen",
+    "prefixed",
+    "roll_window",
+    "shading_bands",
+    "shading_map",
+    "sheet_u",
+    "to_drawables",
+    "window_to_sheet",
+]
+
+#: barycentric slack for "inside a triangle": points on a shared edge belong to either neighbour
+INSIDE_EPS = 1e-9
+#: grid cells per triangle of a `MeshLocator`: more cells, fewer triangles tested per point
+CELLS_PER_TRIANGLE = 4
+#: nearest triangles (by centroid) among which a point outside the mesh finds the closest
+SNAP_CANDIDATES = 8
+#: a box within this fraction of the window's size of its edge counts as inside or outside, not crossing:
+#: interpolated uv lands on the parameter rectangle's edge only up to round-off
+BOX_EPS = 1e-9
+#: how far the roll window reaches past v ∈ [0, 1]
+WINDOW_V_PAD = 0.5
+DEFAULT_BANDS = 12
+SHADE_COLOR = "#000000"
+
+
+# ---------------------------------------------------------------------------------------------------
+# point location in a triangle mesh
+
+
+def _within(l1: NDArray[np.float64], l2: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Whether barycentric weights (λ1, λ2, 1 − λ1 − λ2) put a point in its triangle, edges included."""
+    return (l1 >= -INSIDE_EPS) & (l2 >= -INSIDE_EPS) & (l1 + l2 <= 1.0 + INSIDE_EPS)
+
+
+class MeshLocator:
+    """Vectorised point location in a triangle mesh, and barycentric interpolation over it.
+
+    vertices : (N, 2) float, triangles : (M, 3) int. Degenerate triangles (no area) are never found.
+    Triangles are bucketed in a uniform grid of about `CELLS_PER_TRIANGLE`·M cells by their bounding boxes;
+    a point tests the triangles of its cell, the one holding the cell's centre first. A point in no
+    triangle snaps to the closest point of the nearest of the `SNAP_CANDIDATES` triangles whose
+    centroids are nearest.
+    """
+
+    def __init__(self, vertices: ArrayLike, triangles: ArrayLike) -> None:
+        v = np.asarray(vertices, dtype=np.float64)
+        t = np.asarray(triangles)
+        if v.ndim != 2 or v.shape[1] != 2 or not np.isfinite(v).all():
+            raise SheetError(f"mesh vertices: expected finite (N, 2) floats, found shape {v.shape}")
+        if t.ndim != 2 or t.shape[1] != 3 or len(t) == 0 or not np.issubdtype(t.dtype, np.integer):
+            raise SheetError(f"mesh triangles: expected (M, 3) integer indices, M ≥ 1, found {t.dtype} {t.shape}")
+        if t.min() < 0 or t.max() >= len(v):
+            raise SheetError(f"mesh triangles: indices {t.min()}..{t.max()} outside the {len(v)} vertices")
+        t = t.astype(np.intp)
+        self.vertices = v
+        self.triangles = t
+        p0 = v[t[:, 0]]
+        e1, e2 = v[t[:, 1]] - p0, v[t[:, 2]] - p0
+        det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        span = float(np.ptp(v, axis=0).max()) or 1.0
+        good = np.abs(det) > 1e-12 * span * span
+        if not good.any():
+            raise SheetError("mesh triangles: every triangle is degenerate (no area)")
+        inv = np.where(good, 1.0 / np.where(good, det, 1.0), 0.0)
+        # λ1 = (e2y·dx − e2x·dy)/det, λ2 = (e1x·dy − e1y·dx)/det, λ0 = 1 − λ1 − λ2
+        self._coef = np.stack([p0[:, 0], p0[:, 1], e2[:, 1] * inv, -e2[:, 0] * inv, -e1[:, 1] * inv,
+                               e1[:, 0] * inv], axis=1)
+        self._good = np.flatnonzero(good)
+        self._centroids = v[t].mean(axis=1)
+        self._kd: cKDTree | None = None
+        self._outline: Any = None
+
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        size = np.maximum(hi - lo, 1e-12 * span)
+        n = len(self._good) * CELLS_PER_TRIANGLE
+        gx = max(1, int(round(math.sqrt(n * size[0] / size[1]))))
+        gy = max(1, int(round(n / gx)))
+        self._lo, self._cell, self._grid = lo, size / [gx, gy], np.array([gx, gy])
+        corners = v[t[self._good]]
+        c0 = self._cell_of(corners.min(axis=1))
+        c1 = self._cell_of(corners.max(axis=1))
+        nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
+        count = nx * ny
+        owner = np.repeat(np.arange(len(self._good)), count)
+        k = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        cx, cy = c0[owner, 0] + k % nx[owner], c0[owner, 1] + k // nx[owner]
+        cell = cy * gx + cx
+        # in each cell, the triangle holding the cell's centre first: most points stop at the first test
+        centre = self._lo + (np.stack([cx, cy], axis=1) + 0.5) * self._cell
+        holds = self._inside(centre, self._good[owner])
+        order = np.lexsort((~holds, cell))
+        self._cell_tris = self._good[owner[order]]
+        counts = np.bincount(cell, minlength=gx * gy)
+        self._cell_start = np.zeros(gx * gy + 1, dtype=np.intp)
+        np.cumsum(counts, out=self._cell_start[1:])
+        self._slots = int(counts.max())
+
+    def _cell_of(self, points: NDArray[np.float64]) -> NDArray[np.intp]:
+        c = np.floor((points - self._lo) / self._cell).astype(np.intp)
+        return np.clip(c, 0, self._grid - 1)
+
+    def _weights(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> tuple[NDArray[np.float64], ...]:
+        """Barycentric weights λ1, λ2 of ``points`` (P, 2) in triangles ``tri`` (P,) (λ0 = 1 − λ1 − λ2)."""
+        c = self._coef[tri]
+        dx, dy = points[:, 0] - c[:, 0], points[:, 1] - c[:, 1]
+        return c[:, 2] * dx + c[:, 3] * dy, c[:, 4] * dx + c[:, 5] * dy
+
+    def _inside(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> NDArray[np.bool_]:
+        return _within(*self._weights(points, tri))
+
+    def _bary(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> NDArray[np.float64]:
+        l1, l2 = self._weights(points, tri)
+        return np.stack([1.0 - l1 - l2, l1, l2], axis=1)
+
+    def locate(self, points: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """The triangle of each point and its barycentric weights there.
+
+        points : (P, 2) float → triangle (P,) int, weights (P, 3) float, each row ≥ 0 and summing to 1.
+        """
+        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        tri = np.full(len(p), -1, dtype=np.intp)
+        bary = np.zeros((len(p), 3))
+        if len(p) == 0:
+            return tri, bary
+        c = self._cell_of(p)
+        cell = c[:, 1] * self._grid[0] + c[:, 0]
+        start = self._cell_start[cell]
+        count = self._cell_start[cell + 1] - start
+        # slot k of every point's cell at once, for the points not found yet
+        todo = np.arange(len(p))
+        for k in range(self._slots):
+            todo = todo[count[todo] > k]
+            if len(todo) == 0:
+                break
+            cand = self._cell_tris[start[todo] + k]
+            l1, l2 = self._weights(p[todo], cand)
+            ok = _within(l1, l2)
+            found = todo[ok]
+            tri[found] = cand[ok]
+            bary[found, 1], bary[found, 2] = l1[ok], l2[ok]
+            todo = todo[~ok]
+        bary[:, 0] = 1.0 - bary[:, 1] - bary[:, 2]
+        lost = np.flatnonzero(tri < 0)
+        if len(lost):
+            tri[lost], bary[lost] = self._snap(p[lost])
+        np.clip(bary, 0.0, 1.0, out=bary)
+        bary /= bary.sum(axis=1, keepdims=True)
+        return tri, bary
+
+    def _snap(self, p: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """The closest point of the nearest triangle, for points in none: triangle and weights."""
+        if self._kd is None:
+            self._kd = cKDTree(self._centroids[self._good])
+        k = min(SNAP_CANDIDATES, len(self._good))
+        _, near = self._kd.query(p, k=k)
+        cand = self._good[np.asarray(near).reshape(len(p), k)]  # (U, k)
+        corners = self.vertices[self.triangles[cand]]  # (U, k, 3, 2)
+        a, b = corners, np.roll(corners, -1, axis=2)
+        ab = b - a
+        q = p[:, None, None, :]
+        s = np.einsum("uked,uked->uke", q - a, ab) / np.maximum(
+            np.einsum("uked,uked->uke", ab, ab), 1e-300)
+        closest = a + np.clip(s, 0.0, 1.0)[..., None] * ab  # on each edge of each candidate
+        dist = np.einsum("uked,uked->uke", q - closest, q - closest)
+        flat = dist.reshape(len(p), -1).argmin(axis=1)
+        which, edge = flat // 3, flat % 3
+        rows = np.arange(len(p))
+        tri = cand[rows, which]
+        point = closest[rows, which, edge]
+        return tri, self._bary(point, tri)
+
+    def interpolate(self, points: ArrayLike, values: ArrayLike) -> NDArray[np.float64]:
+        """Per-vertex ``values`` (N, d) interpolated at ``points`` (P, 2): (P, d)."""
+        vals = np.asarray(values, dtype=np.float64)
+        if vals.shape[0] != len(self.vertices):
+            raise SheetError(f"mesh values: {vals.shape[0]} rows for a mesh of {len(self.vertices)} vertices")
+        tri, bary = self.locate(points)
+        corner = vals[self.triangles[tri]]  # (P, 3, d)
+        return np.einsum("pk,pkd->pd", bary, corner.reshape(len(tri), 3, -1)).reshape(len(tri), *vals.shape[1:])
+
+    @property
+    def outline(self) -> Any:
+        """The area the mesh covers: the union of its triangles (shapely)."""
+        if self._outline is None:
+            self._outline = shapely.union_all(shapely.polygons(self.vertices[self.triangles[self._good]]))
+        return self._outline
+
+    @property
+    def edge_length(self) -> float:
+        """The median length of the mesh's edges."""
+        v, t = self.vertices, self.triangles[self._good]
+        edges = np.concatenate([v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 1]], v[t[:, 0]] - v[t[:, 2]]])
+        return float(np.median(np.linalg.norm(edges, axis=1)))
+
+
+# ---------------------------------------------------------------------------------------------------
+# polylines: splitting long segments, and shapely results back to arrays
+
+
+def _closed_flags(node: ArtNode) -> NDArray[np.bool_]:
+    """Per polyline of `tree_points` (node): is it a ring?"""
+    return np.array([c for s in node.shapes() for c in [True] * len(s.rings) + [False] * len(s.open_paths)],
+                    dtype=bool)
+
+
+def densify(node: ArtNode, max_segment: float) -> ArtNode:
+    """``node`` with every segment longer than ``max_segment`` split into equal pieces no longer than it."""
+    points, starts = tree_points(node)
+    if len(points) == 0:
+        return node
+    closed = _closed_flags(node)
+    counts = np.diff(starts)
+    # a closed ring is a line back to its first point here, and loses that point again below
+    first = starts[:-1][closed]
+    coords = np.insert(points, starts[1:][closed], points[first], axis=0)
+    lengths = counts + closed
+    ids = np.repeat(np.arange(len(counts)), lengths)
+    lines = shapely.segmentize(shapely.linestrings(coords, indices=ids), max_segment)
+    dense, which = shapely.get_coordinates(lines, return_index=True)
+    new_counts = np.bincount(which, minlength=len(counts))
+    ends = np.cumsum(new_counts)
+    keep = np.ones(len(dense), dtype=bool)
+    keep[ends[closed] - 1] = False
+    new_counts = new_counts - closed
+    new_starts = np.zeros(len(counts) + 1, dtype=np.intp)
+    np.cumsum(new_counts, out=new_starts[1:])
+    return replace_points(node, dense[keep], new_starts)
+
+
+def _rings_per_geometry(geoms: NDArray[Any]) -> list[list[NDArray[np.float64]]]:
+    """The rings (exteriors and holes, last point dropped) of the polygons of each geometry."""
+    out: list[list[NDArray[np.float64]]] = [[] for _ in range(len(geoms))]
+    parts, owner = shapely.get_parts(geoms, return_index=True)
+    polys = (shapely.get_type_id(parts) == 3) & ~shapely.is_empty(parts)
+    parts, owner = parts[polys], owner[polys]
+    if len(parts) == 0:
+        return out
+    rings, ring_part = shapely.get_rings(parts, return_index=True)
+    coords, coord_ring = shapely.get_coordinates(rings, return_index=True)
+    counts = np.bincount(coord_ring, minlength=len(rings))
+    keep = np.ones(len(coords), dtype=bool)
+    keep[np.cumsum(counts) - 1] = False  # the repeated first point
+    for arr, o in zip(_views(coords[keep], counts - 1), owner[ring_part].tolist(), strict=True):
+        if len(arr) >= 3:
+            out[o].append(arr)
+    return out
+
+
+def _views(points: NDArray[np.float64], counts: NDArray[np.intp]) -> list[NDArray[np.float64]]:
+    """``points`` cut into consecutive read-only pieces of ``counts`` rows."""
+    points.setflags(write=False)
+    ends = np.cumsum(counts).tolist()
+    return [points[a:b] for a, b in zip([0, *ends[:-1]], ends, strict=True)]
+
+
+def _lines_per_geometry(geoms: NDArray[Any]) -> list[list[NDArray[np.float64]]]:
+    """The line strings of each geometry (points and polygons in it ignored)."""
+    out: list[list[NDArray[np.float64]]] = [[] for _ in range(len(geoms))]
+    parts, owner = shapely.get_parts(geoms, return_index=True)
+    lines = np.isin(shapely.get_type_id(parts), (1, 2)) & ~shapely.is_empty(parts)
+    parts, owner = parts[lines], owner[lines]
+    if len(parts) == 0:
+        return out
+    coords, which = shapely.get_coordinates(parts, return_index=True)
+    counts = np.bincount(which, minlength=len(parts))
+    for arr, o in zip(_views(coords, counts), owner.tolist(), strict=True):
+        if len(arr) >= 2:
+            out[o].append(arr)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# hierarchical clipping
+
+
+@dataclass
+class ClipStats:
+    """What one or more `clip_tree` calls did (counts add up over calls)."""
+
+    #: shapes kept untouched because their box, or an ancestor's, lies inside the window
+    shapes_inside: int = 0
+    #: shapes dropped untouched because their box, or an ancestor's, lies outside
+    shapes_outside: int = 0
+    #: shapes intersected with the window
+    shapes_clipped: int = 0
+    #: of those, shapes with nothing left inside the window
+    shapes_emptied: int = 0
+    #: groups kept or dropped whole, without visiting what is below them
+    nodes_inside: int = 0
+    nodes_outside: int = 0
+
+
+@dataclass
+class _Open:
+    """A group whose box straddles the window: its children, some still being clipped (ints)."""
+
+    node: ArtNode
+    parts: list[ArtItem | int | _Open] = field(default_factory=list)
+
+
+def _is_box(window: Any) -> bool:
+    x0, y0, x1, y1 = window.bounds
+    return bool(window.geom_type == "Polygon" and not window.interiors
+                and abs(window.area - (x1 - x0) * (y1 - y0)) <= 1e-12 * max((x1 - x0) * (y1 - y0), 1e-300))
+
+
+def _box_side(window: Any) -> Any:
+    """A function from a box to 1 (inside ``window``), −1 (outside) or 0 (straddling its edge)."""
+    wx0, wy0, wx1, wy1 = window.bounds
+    ex, ey = BOX_EPS * max(wx1 - wx0, 1e-300), BOX_EPS * max(wy1 - wy0, 1e-300)
+    if _is_box(window):
+        def side(b: BBox) -> int:
+            if b[0] >= wx1 - ex or b[2] <= wx0 + ex or b[1] >= wy1 - ey or b[3] <= wy0 + ey:
+                return -1
+            if b[0] >= wx0 - ex and b[2] <= wx1 + ex and b[1] >= wy0 - ey and b[3] <= wy1 + ey:
+                return 1
+            return 0
+        return side
+    shapely.prepare(window)
+
+    def side_polygon(b: BBox) -> int:
+        if not (b[0] <= b[2] and b[1] <= b[3]) or b[0] > wx1 or b[2] < wx0 or b[1] > wy1 or b[3] < wy0:
+            return -1
+        rect = shapely.box(*b)
+        if window.contains(rect):
+            return 1
+        return 0 if window.intersects(rect) else -1
+    return side_polygon
+
+
+def _clipper(window: Any) -> Any:
+    """Geometries (array) → their parts inside ``window``, exactly; GEOS's rectangle clipper for a box.
+
+    The rectangle clipper is several times faster than a general intersection; its result can be
+    invalid in degenerate cases, and those few are clipped again by the general one.
+    """
+    if not _is_box(window):
+        return lambda g: shapely.intersection(g, window)
+    bounds = window.bounds
+
+    def clip(g: NDArray[Any]) -> NDArray[Any]:
+        out = shapely.clip_by_rect(g, *bounds)
+        bad = ~shapely.is_valid(out)
+        if bad.any():
+            out[bad] = shapely.intersection(g[bad], window)
+        return np.asarray(out)
+    return clip
+
+
+def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | None) -> list[ArtShape | None]:
+    """Each shape intersected with ``window``: fills as areas, strokes as lines; None where nothing is left."""
+    clip = _clipper(window)
+    fills = [i for i, s in enumerate(shapes) if s.filled]
+    lines = [i for i, s in enumerate(shapes) if s.stroked]
+    regions = clip(np.array([shapes[i].region for i in fills], dtype=object))
+    # a ring's pieces that meet at its first point become one line again, so that its join is drawn
+    strokes = shapely.line_merge(clip(np.array([shapes[i].linework for i in lines], dtype=object)))
+    if max_segment is not None:
+        # the window's cut edges are long: split them so that they follow the mesh's bends
+        regions = shapely.segmentize(regions, max_segment)
+        strokes = shapely.segmentize(strokes, max_segment)
+    # each shape's box from its clipped area's and lines' boxes (NaN for nothing)
+    box = np.full((len(shapes), 4), np.nan)
+    if fills:
+        box[fills] = shapely.bounds(regions)
+    if lines:
+        lb = shapely.bounds(strokes)
+        box[lines, :2] = np.fmin(box[lines, :2], lb[:, :2])
+        box[lines, 2:] = np.fmax(box[lines, 2:], lb[:, 2:])
+    rings: list[list[NDArray[np.float64]]] = [[] for _ in shapes]
+    opens: list[list[NDArray[np.float64]]] = [[] for _ in shapes]
+    region_of: dict[int, Any] = {}
+    for i, r, g in zip(fills, _rings_per_geometry(regions), regions, strict=True):
+        rings[i], region_of[i] = r, g
+    for i, o in zip(lines, _lines_per_geometry(strokes), strict=True):
+        opens[i] = o
+    out: list[ArtShape | None] = []
+    for i, (s, b) in enumerate(zip(shapes, box.tolist(), strict=True)):
+        if not rings[i] and not opens[i]:
+            out.append(None)
+            continue
+        bbox: BBox = (b[0], b[1], b[2], b[3])
+        out.append(ArtShape(s.id, tuple(rings[i]), s.style, "evenodd", tuple(opens[i]), False, bbox,
+                            _region=region_of.get(i) if rings[i] else None))
+    return out
+
+
+def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
+              max_segment: float | None = None) -> ArtNode | None:
+    """The art below ``node`` inside ``window`` (a shapely Polygon), groups kept; None if nothing is left.
+
+    Depth first: a subtree whose box lies inside the window is kept as it is, one whose box lies outside
+    is dropped, and only shapes whose own boxes straddle the window's edge are clipped (together, in one
+    shapely call). Clipped shapes are filled even–odd and stroked along their clipped outlines only.
+    ``max_segment`` splits the clipped shapes' longer segments (the cut edges). ``stats`` counts.
+    """
+    st = stats if stats is not None else ClipStats()
+    side = _box_side(window)
+    pending: list[ArtShape] = []
+
+    def plan(item: ArtItem) -> ArtItem | int | _Open | None:
+        where = side(item.box)
+        if where != 0:
+            inside = where > 0
+            if isinstance(item, ArtShape):
+                st.shapes_inside += inside
+                st.shapes_outside += not inside
+            else:
+                st.nodes_inside += inside
+                st.nodes_outside += not inside
+                st.shapes_inside += item.shape_count if inside else 0
+                st.shapes_outside += 0 if inside else item.shape_count
+            return item if inside else None
+        if isinstance(item, ArtShape):
+            pending.append(item)
+            return len(pending) - 1
+        open_node = _Open(item)
+        for child in item.children:
+            part = plan(child)
+            if part is not None:
+                open_node.parts.append(part)
+        return open_node
+
+    top = plan(node)
+    clipped = _clip_shapes(pending, window, max_segment) if pending else []
+    st.shapes_clipped += len(pending)
+    st.shapes_emptied += sum(c is None for c in clipped)
+
+    def build(part: ArtItem | int | _Open) -> ArtItem | None:
+        if isinstance(part, int):
+            return clipped[part]
+        if isinstance(part, _Open):
+            children = tuple(c for c in map(build, part.parts) if c is not None)
+            return ArtNode(part.node.id, children) if children else None
+        return part
+
+    if top is None:
+        return None
+    out = build(top)
+    if isinstance(out, ArtShape):
+        return ArtNode(None, (out,))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# from the rest mesh to the strip, and from the window to the sheet and the screen
+
+
+def _check_mesh_values(name: str, values: ArrayLike, n: int) -> NDArray[np.float64]:
+    a = np.asarray(values, dtype=np.float64)
+    if a.shape != (n, 2) or not np.isfinite(a).all():
+        raise SheetError(f"{name}: expected finite ({n}, 2) floats, one row per mesh vertex, found shape {a.shape}")
+    return a
+
+
+def art_to_uv(node: ArtNode, xy: ArrayLike, uv: ArrayLike, triangles: ArrayLike, *,
+              locator: MeshLocator | None = None, margin: float | None = None,
+              max_segment: float | None = None) -> ArtNode | None:
+    """The art carried from the rest mesh ``xy`` (N, 2) into the parameter space ``uv`` (N, 2).
+
+    Art farther than ``margin`` (default: the median mesh edge) outside the mesh is clipped away first
+    (back art that overhangs the front's silhouette); what remains outside snaps onto the mesh's edge.
+    Segments longer than ``max_segment`` (default: the median mesh edge) are split before mapping, so that
+    straight edges bend with the parameterisation. Every filled area is computed here, once, so that
+    rolling does not.
+    """
+    loc = locator if locator is not None else MeshLocator(xy, triangles)
+    uv_a = _check_mesh_values("uv", uv, len(loc.vertices))
+    edge = loc.edge_length
+    kept = clip_tree(node, loc.outline.buffer(edge if margin is None else margin))
+    if kept is None:
+        return None
+    dense = densify(kept, edge if max_segment is None else max_segment)
+    mapped = map_points(dense, lambda p: loc.interpolate(p, uv_a))
+    for shape in mapped.shapes():
+        if shape.filled:
+            _ = shape.region  # rolling clips these areas: compute them now (winding rule, valid output)
+        if shape.stroked:
+            _ = shape.linework
+    return mapped
+
+
+def roll_window(amount: float) -> Any:
+    """The clipping window for a roll of ``amount`` ∈ [0, 1]: u ∈ [s, s + 0.5] with s = 0.5·amount.
+
+    v reaches past [0, 1] by `WINDOW_V_PAD`, since the window clips in u only.
+    """
+    a = _check_amount(amount)
+    return shapely.box(0.5 * a, -WINDOW_V_PAD, 0.5 * a + 0.5, 1.0 + WINDOW_V_PAD)
+
+
+def _check_amount(amount: float) -> float:
+    a = float(amount)
+    if not (math.isfinite(a) and 0.0 <= a <= 1.0):
+        raise SheetError(f"roll amount {amount!r}: expected a number in 0..1 (0 the front, 1 the back)")
+    return a
+
+
+def _check_cylinder(cylinder: float) -> float:
+    k = float(cylinder)
+    if not (math.isfinite(k) and 0.0 <= k <= 1.0):
+        raise SheetError(f"cylinder strength {cylinder!r}: expected a number in 0..1 (0 flat, 1 a full half drum)")
+    return k
+
+
+def sheet_u(u: ArrayLike, amount: float, cylinder: float = 0.0) -> NDArray[np.float64]:
+    """Where strip parameter ``u`` inside the window of ``amount`` lies on the sheet: u′ ∈ [0, 0.5].
+
+    t = (u − s)/0.5 with s = 0.5·amount, and u′ = 0.5·((1 − k)·t + k·(1 − cos πt)/2), k = ``cylinder``.
+    """
+    a, k = _check_amount(amount), _check_cylinder(cylinder)
+    t = (np.asarray(u, dtype=np.float64) - 0.5 * a) / 0.5
+    flat = t if k == 0.0 else (1.0 - k) * t + k * 0.5 * (1.0 - np.cos(np.pi * t))
+    return np.asarray(0.5 * flat)
+
+
+def window_to_sheet(node: ArtNode, amount: float, cylinder: float = 0.0) -> ArtNode:
+    """Clipped strip art (`clip_tree` with `roll_window`) laid on the sheet's parameters u′ (`sheet_u`)."""
+    a, k = _check_amount(amount), _check_cylinder(cylinder)
+    return map_points(node, lambda p: np.stack([sheet_u(p[:, 0], a, k), p[:, 1]], axis=1))
+
+
+def map_to_screen(node: ArtNode, uv_mesh: ArrayLike, screen_xy: ArrayLike, triangles: ArrayLike, *,
+                  locator: MeshLocator | None = None) -> ArtNode:
+    """Sheet art in the parameters ``uv_mesh`` (N, 2) carried to the mesh's ``screen_xy`` (N, 2).
+
+    Every point of every shape is located at once in the uv triangulation (``locator``, if given, must be
+    `MeshLocator` (uv_mesh, triangles)) and the screen positions of its triangle's corners are blended.
+    """
+    loc = locator if locator is not None else MeshLocator(uv_mesh, triangles)
+    screen = _check_mesh_values("screen_xy", screen_xy, len(loc.vertices))
+    return map_points(node, lambda p: loc.interpolate(p, screen))
+
+
+def shading_map(u: ArrayLike) -> NDArray[np.float64]:
+    """ShadingMap = 1 − 2(2u′ − 0.5)² at sheet parameters u′ ∈ [0, 0.5] (any shape): the brightness.
+
+    1 in the middle of the sheet (u′ = 0.25), 0.5 at its sides (u′ = 0 and 0.5).
+    """
+    uu = np.asarray(u, dtype=np.float64)
+    return np.asarray(1.0 - 2.0 * (2.0 * uu - 0.5) ** 2)
+
+
+def shading_bands(count: int = DEFAULT_BANDS, strength: float = 1.0, max_segment: float | None = None) -> ArtNode:
+    """The shading map as ``count`` vertical bands of the sheet's parameter rectangle [0, 0.5] × [0, 1].
+
+    Band k is black with opacity strength·(1 − ShadingMap(u′ₖ)) at its middle u′ₖ; painted over the art
+    (and mapped like it) it darkens by the map. Bands of opacity 0 are left out.
+    """
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise SheetError(f"shading bands {count!r}: expected a positive whole number")
+    if not (math.isfinite(strength) and 0.0 <= strength <= 1.0):
+        raise SheetError(f"shading strength {strength!r}: expected a number in 0..1")
+    edges = np.linspace(0.0, 0.5, int(count) + 1)
+    shade = strength * (1.0 - shading_map(0.5 * (edges[:-1] + edges[1:])))
+    bands: list[ArtItem] = []
+    for k in range(int(count)):
+        if shade[k] <= 0.0:
+            continue
+        u0, u1 = edges[k], edges[k + 1]
+        ring = np.array([[u0, 0.0], [u1, 0.0], [u1, 1.0], [u0, 1.0]])
+        style = Style(fill=SHADE_COLOR, stroke=None, stroke_width=0.0, opacity=float(shade[k]))
+        bands.append(ArtShape(f"shading-{k + 1}", (ring,), style, "nonzero", (), False))
+    node = ArtNode("shading", tuple(bands))
+    return densify(node, max_segment) if max_segment is not None and bands else node
+
+
+def prefixed(node: ArtNode, prefix: str) -> ArtNode:
+    """``node`` with ``prefix`` before every shape id (``"front/"``: ids stay unique across the sides)."""
+    children: list[ArtItem] = [replace(c, id=prefix + c.id) if isinstance(c, ArtShape) else prefixed(c, prefix)
+                               for c in node.children]
+    return ArtNode(node.id, tuple(children), node.bbox, node.shape_count)
+
+
+# ---------------------------------------------------------------------------------------------------
+# drawables
+
+
+def to_drawables(node: ArtNode, *, depth: float = 0.0) -> list[Drawable]:
+    """The shapes below ``node`` as `Drawable` s, in paint order: straight cubic segments, styles kept.
+
+    A shape gives one closed drawable for its rings (fill, and stroke when ``stroke_rings``), and one open
+    drawable for its stroked open paths, ``"<id>-stroke"`` when the shape has both, else ``"<id>"``. Ids
+    are made unique with ``-2``, ``-3``…
+    """
+    shapes = list(node.shapes())
+    points, starts = tree_points(node)
+    if len(points) == 0:
+        return []
+    closed = _closed_flags(node)
+    counts = np.diff(starts)
+    # every polyline as one open polyline (rings back at their first point), bridges between them
+    # dropped below: one call of the shared polyline → Bézier rule for all of them
+    first = starts[:-1][closed]
+    chain = np.insert(points, starts[1:][closed], points[first], axis=0)
+    bez = polyline_to_bezier(chain, closed=False)
+    lengths = counts + closed
+    origin = np.concatenate([[0], np.cumsum(lengths)[:-1]])
+    a = 3 * origin
+    b = 3 * (origin + lengths - 1) + (~closed)  # closed layout: 3k points; open: 3k + 1
+    used: dict[str, int] = {}
+    fill_only: dict[Style, Style] = {}
+    line_only: dict[Style, Style] = {}
+
+    def unique(name: str) -> str:
+        if name not in used:
+            used[name] = 1
+            return name
+        k = used[name]
+        while f"{name}-{k + 1}" in used:
+            k += 1
+        used[name] = k + 1
+        used[f"{name}-{k + 1}"] = 1
+        return f"{name}-{k + 1}"
+
+    out: list[Drawable] = []
+    j = 0
+    for s in shapes:
+        nr, no = len(s.rings), len(s.open_paths)
+        ring_parts = [bez[a[i]:b[i]] for i in range(j, j + nr)]
+        open_parts = [bez[a[i]:b[i]] for i in range(j + nr, j + nr + no)]
+        j += nr + no
+        fill_id: str | None = None
+        if ring_parts and (s.style.fill is not None or (s.stroke_rings and s.style.stroke is not None)):
+            style = s.style
+            if not s.stroke_rings and style.stroke is not None:
+                style = fill_only.setdefault(style, replace(style, stroke=None))
+            pts, subs = _joined(ring_parts)
+            fill_id = unique(s.id)
+            out.append(Drawable(fill_id, pts, True, style, depth, name=s.id, subpaths=subs, fill_rule=s.fill_rule))
+        if open_parts and s.style.stroke is not None:
+            style = line_only.setdefault(s.style, replace(s.style, fill=None))
+            pts, subs = _joined(open_parts)
+            line_id = unique(s.id if fill_id is None else f"{fill_id}-stroke")
+            out.append(Drawable(line_id, pts, False, style, depth, name=s.id, subpaths=subs))
+    return out
+
+
+def _joined(parts: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], tuple[int, ...]]:
+    if len(parts) == 1:
+        return parts[0], ()
+    offsets = np.cumsum([len(p) for p in parts])[:-1]
+    return np.concatenate(parts), tuple(int(o) for o in offsets)
+
+
+# ---------------------------------------------------------------------------------------------------
+# the whole roll
+
+
+class RollingArt:
+    """A sheet's front and back art prepared for rolling: carried into the strip once, rolled per frame.
+
+    front, back : the art of each side in the rest mesh's coordinates (the back laid on the front's side,
+        `twofold.sheet.art.mirrored` and `~twofold.sheet.art.fit_back_to_front`).
+    xy : (N, 2) rest positions; uv_front, uv_back : (N, 2) the front and back copies' parameters
+        (u in [0, 0.5] and [0.5, 1]); triangles : (M, 3).
+    Shape ids become ``"front/<id>"`` and ``"back/<id>"``.
+    """
+
+    def __init__(self, front: ArtNode, back: ArtNode | None, xy: ArrayLike, uv_front: ArrayLike,
+                 uv_back: ArrayLike, triangles: ArrayLike) -> None:
+        rest = MeshLocator(xy, triangles)
+        uf = _check_mesh_values("uv_front", uv_front, len(rest.vertices))
+        ub = _check_mesh_values("uv_back", uv_back, len(rest.vertices))
+        for name, uv, lo in (("uv_front", uf, 0.0), ("uv_back", ub, 0.5)):
+            if uv[:, 0].min() < lo - 1e-6 or uv[:, 0].max() > lo + 0.5 + 1e-6:
+                raise SheetError(f"{name}: u runs {uv[:, 0].min():.6g}..{uv[:, 0].max():.6g}, expected "
+                                 f"{lo:g}..{lo + 0.5:g} (front in 0..0.5, back in 0.5..1)")
+        sides: list[ArtItem] = []
+        for side, art, uv in (("front", front, uf), ("back", back, ub)):
+            if art is None:
+                continue
+            carried = art_to_uv(prefixed(art, side + "/"), xy, uv, triangles, locator=rest)
+            if carried is not None:
+                sides.append(ArtNode(side, carried.children))
+        self.strip = ArtNode("strip", tuple(sides))
+        self.sheet = MeshLocator(uf, triangles)
+        #: the longest a segment in the parameter space may be before it is split: the median uv edge
+        self.max_segment = self.sheet.edge_length
+        #: where the strip is painted (the union of its filled areas): shading darkens paint only, not
+        #: the background that shows where neither side has art (a back smaller than the front)
+        self.paper = shapely.segmentize(shapely.union_all([s.region for s in self.strip.shapes() if s.filled]),
+                                        self.max_segment)
+
+    def roll(self, amount: float, screen_xy: ArrayLike, *, cylinder: float = 0.0, shading: float = 0.0,
+             bands: int = DEFAULT_BANDS, stats: ClipStats | None = None) -> ArtNode:
+        """The sheet's art rolled by ``amount`` ∈ [0, 1], on the mesh posed at ``screen_xy`` (N, 2).
+
+        cylinder : strength of the cylindrical depth cue (`sheet_u`); shading : strength of the shading
+        bands painted over the art (0: none), clipped to where the window shows paint (`paper`).
+        """
+        a, k = _check_amount(amount), _check_cylinder(cylinder)
+        screen = _check_mesh_values("screen_xy", screen_xy, len(self.sheet.vertices))
+        clipped = clip_tree(self.strip, roll_window(a), stats=stats, max_segment=self.max_segment)
+        children: list[ArtItem] = []
+        if clipped is not None:
+            def to_screen(p: NDArray[np.float64]) -> NDArray[np.float64]:
+                return self.sheet.interpolate(np.stack([sheet_u(p[:, 0], a, k), p[:, 1]], axis=1), screen)
+            children.append(map_points(clipped, to_screen))
+        if shading > 0.0:
+            shade = self._shading(a, k, shading, bands)
+            if shade is not None:
+                children.append(map_points(shade, lambda p: self.sheet.interpolate(p, screen)))
+        return ArtNode("rolled", tuple(children))
+
+    def _shading(self, amount: float, cylinder: float, strength: float, bands: int) -> ArtNode | None:
+        """The shading bands in the sheet's parameters, clipped to the painted part of the window."""
+        shade = shading_bands(bands, strength)
+        painted = shapely.intersection(self.paper, roll_window(amount))
+        if painted.is_empty or not shade.children:
+            return None
+        # u′ is monotone in u, so the moved area stays valid
+        painted = shapely.transform(painted, lambda p: np.stack([sheet_u(p[:, 0], amount, cylinder), p[:, 1]], 1))
+        return clip_tree(shade, painted, max_segment=self.max_segment)

@@ -70,7 +70,8 @@ class ArtSource:
 class MeshSettings:
     """The boundary-aware triangulation: edge length along the silhouette and inside (pixels).
 
-    None: chosen from the silhouette's size (about 1/100 of its perimeter along it, 4× that inside).
+    None: chosen from the silhouette's size (about 1/100 of its perimeter along it; inside, the mesh's
+    default, `twofold.sheet.mesh.DEFAULT_INTERIOR_STEPS` boundary steps).
     """
 
     boundary_step: float | None = None
@@ -97,12 +98,16 @@ class Roll:
 
 @dataclass(frozen=True, eq=False)
 class Twist:
-    """Twisting (§4.2) of the strip between two lines, each (2, 2): its two end points."""
+    """Twisting (§4.2) of the strip between two lines, each (2, 2): its two end points.
+
+    The lines are the strip's two edges (the paper's pair of sketched boundary lines): across the strip
+    y runs from −1 on the first to +1 on the second; along it x runs from the lines' start to their end.
+    """
 
     lines: tuple[NDArray[np.float64], NDArray[np.float64]]
     amount: Track
-    #: frequency α of the cosine family, radians over the strip's length (x runs 0..1 from the first line to
-    #: the second), as in the paper's Fig. 8 (π to 2.8π): more gives more front and back regions
+    #: frequency α of the cosine family, radians over the strip's length (x runs 0..1 along the lines), as
+    #: in the paper's Fig. 8 (π to 2.8π): more gives more front and back regions
     alpha: float = float(2 * np.pi)
     #: phase between neighbouring curves, radians in (0, π); the paper fixes it at π/2 in practice
     beta: float = float(np.pi / 2)
@@ -126,7 +131,7 @@ class FoldLineKey:
         object.__setattr__(self, "line", _points(self.line, 2))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True)
 class Refinement:
     """The cubic Bézier crease of §4.3, Fig. 10: control points at ``theta_deg`` to P1–P2, ``length`` long.
 

@@ -1,0 +1,323 @@
+"""The parameterisation of a sheet onto a rectangle, for rolling (Yeh et al. §4.1, eq. 1).
+
+The artist marks four points on the silhouette, in the paper's order a, c, b, d. The paper names the
+sides of the parametric rectangle ab and cd (perpendicular to the rolling direction) and ac and bd (the
+other two). For those four to be the sides of a rectangle, the corners must lie around the silhouette
+as a → c → d → b: a and c span one side, b and d the opposite one, so the marking order a, c, b, d is
+"one side, then the opposite side", not the order around the shape. Here the order around the shape
+follows ``mesh.boundary`` (clockwise on screen), so that the map keeps the triangles' orientation:
+
+=======  ============  ==============================================
+corner   uv            boundary arc that starts there
+=======  ============  ==============================================
+a        (u0, v0)      a → c onto side ac, v = v0, u from u0 to u1
+c        (u1, v0)      c → d onto side cd, u = u1, v from v0 to v1
+d        (u1, v1)      d → b onto side bd, v = v1, u from u1 to u0
+b        (u0, v1)      b → a onto side ab, u = u0, v from v1 to v0
+=======  ============  ==============================================
+
+u runs along the rolling direction, from side ab (u = u0) to side cd (u = u1). With points marked in
+reading order on screen (a top left, c top right, b bottom left, d bottom right) u grows to the right
+and v downward, like x and y. The roller packs the front into ``region=(0, 0, 0.5, 1)`` and the back
+into ``region=(0.5, 0, 1, 1)``.
+
+Each arc goes onto its side by arc length (chord-length parameterisation); the interior vertices then
+solve the Dirichlet problem of eq. (1) with cotangent weights. On a constrained Delaunay mesh
+(`twofold.sheet.mesh.triangulate`) the weights of interior edges are never negative and no edge joins
+two boundary vertices, so by Tutte's and Floater's theorem the map is an embedding and no triangle flips
+(strictly so where no weight is exactly zero, as four cocircular points would make one). The interior
+block of the system depends on the mesh alone, so it is factorised once per mesh and kept while the mesh
+lives: mapping the back after the front, or corners marked again, costs a fraction of the first call.
+
+A mesh with holes is refused: with the hole's boundary left free the map is not guaranteed to be one to
+one, and the paper's sheets have none. Mesh the outline without its holes (``Polygon(outline.exterior)``)
+to roll such a shape.
+"""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike, NDArray
+
+from twofold.errors import SheetError
+from twofold.sheet.mesh import SheetMesh, signed_areas
+
+#: the corners in the order the artist marks them, for messages
+CORNER_NAMES = ("a", "c", "b", "d")
+
+
+def _cot_weights(
+    vertices: NDArray[np.float64], triangles: NDArray[np.int64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+    """The cotangent of each triangle corner with the edge opposite it: i (3M,), j (3M,), cot (3M,).
+
+    Entry t + k·M is corner k of triangle t, and (i, j) are the other two corners.
+    """
+    x = vertices[:, 0][triangles]  # (M, 3)
+    y = vertices[:, 1][triangles]
+    # the edge opposite corner k runs between the other two: e_k = p[k+2] − p[k+1]
+    ex = x[:, [2, 0, 1]] - x[:, [1, 2, 0]]
+    ey = y[:, [2, 0, 1]] - y[:, [1, 2, 0]]
+    twice_area = np.abs(ex[:, 1] * ey[:, 2] - ey[:, 1] * ex[:, 2])
+    if len(triangles) and not twice_area.min() > 0.0:
+        t = int(np.argmin(twice_area))
+        raise SheetError(f"triangles[{t}] {triangles[t].tolist()} has no area: its cotangents are infinite")
+    # corner k sees its two edges as −e_{k+1} and e_{k+2}: cot = (u · w) / |u × w|
+    nx = ex[:, [1, 2, 0]]
+    ny = ey[:, [1, 2, 0]]
+    px = ex[:, [2, 0, 1]]
+    py = ey[:, [2, 0, 1]]
+    cot = -(nx * px + ny * py) / twice_area[:, None]
+    i = triangles[:, [1, 2, 0]].T.ravel()
+    j = triangles[:, [2, 0, 1]].T.ravel()
+    return i, j, cot.T.ravel()
+
+
+def cotangent_laplacian(vertices: ArrayLike, triangles: ArrayLike) -> sp.csr_matrix:
+    """The cotangent Laplacian of a triangle mesh (eq. 1): (N, N) sparse, symmetric, rows summing to 0.
+
+    ``L[i, j] = −(cot α_ij + cot β_ij)`` for an edge (i, j), with α_ij and β_ij the angles opposite the
+    edge (one angle on a boundary edge), and ``L[i, i] = −Σ_j L[i, j]``. These are the paper's weights,
+    twice the linear finite-element stiffness matrix: ``xᵀ L x = 2 Σ_t area_t |∇x|²``. Linear functions
+    are in its kernel at interior vertices.
+
+    Parameters
+    ----------
+    vertices : (N, 2) float
+    triangles : (M, 3) int
+        Either orientation; a triangle without area raises `SheetError`.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64)
+    if v.ndim != 2 or v.shape[1] != 2 or t.ndim != 2 or t.shape[1] != 3:
+        raise SheetError(
+            f"cotangent_laplacian: expected (N, 2) vertices and (M, 3) triangles, found {v.shape}, {t.shape}"
+        )
+    i, j, w = _cot_weights(v, t)
+    n = len(v)
+    rows = np.concatenate([i, j, i, j])
+    cols = np.concatenate([j, i, i, j])
+    vals = np.concatenate([-w, -w, w, w])
+    return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
+
+
+def _corner_positions(mesh: SheetMesh, corners: ArrayLike) -> NDArray[np.int64]:
+    """Where the corners (a, c, b, d), as vertex indices, lie along ``mesh.boundary``: (4,) positions.
+
+    Raises `SheetError` unless they are four distinct boundary vertices around the boundary in the
+    order a → c → d → b.
+    """
+    idx = np.asarray(corners)
+    if idx.shape != (4,) or not np.issubdtype(idx.dtype, np.integer):
+        raise SheetError(f"corners: expected four vertex indices (a, c, b, d), found {corners!r}")
+    where = np.full(len(mesh.vertices), -1, dtype=np.int64)
+    where[mesh.boundary] = np.arange(len(mesh.boundary))
+    if idx.min() < 0 or idx.max() >= len(mesh.vertices):
+        raise SheetError(f"corners {idx.tolist()}: vertex indices must lie in 0..{len(mesh.vertices) - 1}")
+    pos = where[idx]
+    for name, vertex, p in zip(CORNER_NAMES, idx, pos):
+        if p < 0:
+            raise SheetError(f"corner {name}: vertex {int(vertex)} is not on the outer boundary")
+    for k in range(4):
+        for m in range(k + 1, 4):
+            if idx[k] == idx[m]:
+                raise SheetError(
+                    f"corners {CORNER_NAMES[k]} and {CORNER_NAMES[m]} are the same boundary vertex {int(idx[k])}"
+                )
+    n = len(mesh.boundary)
+    a, c, b, d = pos
+    off_c, off_d, off_b = (c - a) % n, (d - a) % n, (b - a) % n
+    if not off_c < off_d < off_b:
+        order = "".join(CORNER_NAMES[k] for k in np.argsort((pos - a) % n))
+        if off_b < off_d < off_c:
+            hint = "they go round the other way: swap a with b and c with d (or mark them clockwise on screen)"
+        else:
+            hint = "ac and bd must be opposite sides of the rectangle, ab and cd the other two"
+        raise SheetError(
+            f"corners (a, c, b, d): around the boundary (clockwise on screen) they come as {', '.join(order)}, "
+            f"expected a, c, d, b; {hint}"
+        )
+    return pos
+
+
+def snap_to_boundary(mesh: SheetMesh, points: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """The boundary vertex nearest each of the four marked corners (a, c, b, d).
+
+    Parameters
+    ----------
+    mesh : SheetMesh
+    points : (4, 2) float
+        The marked points a, c, b, d, in pixels, in the order the paper marks them.
+
+    Returns
+    -------
+    indices : (4,) int64
+        Vertex indices on ``mesh.boundary``, for `rectangle_map`.
+    distances : (4,) float64
+        How far each point was from its vertex, in pixels (a caller may warn when it is large).
+
+    Raises
+    ------
+    SheetError
+        When two points snap to one vertex, or the vertices do not lie around the boundary as
+        a → c → d → b (see the module notes).
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.shape != (4, 2) or not np.isfinite(pts).all():
+        raise SheetError(f"corners: expected four finite points (a, c, b, d) as (4, 2), found shape {pts.shape}")
+    ring = mesh.vertices[mesh.boundary]
+    d2 = ((pts[:, None, :] - ring[None, :, :]) ** 2).sum(axis=2)
+    nearest = np.argmin(d2, axis=1)
+    indices = mesh.boundary[nearest].astype(np.int64)
+    distances = np.sqrt(d2[np.arange(4), nearest])
+    _corner_positions(mesh, indices)
+    return indices, distances
+
+
+def _check_region(region: ArrayLike) -> tuple[float, float, float, float]:
+    r = np.asarray(region, dtype=np.float64)
+    if r.shape != (4,) or not np.isfinite(r).all() or not (r[0] < r[2] and r[1] < r[3]):
+        raise SheetError(f"region: expected finite (u0, v0, u1, v1) with u0 < u1 and v0 < v1, found {region!r}")
+    return float(r[0]), float(r[1]), float(r[2]), float(r[3])
+
+
+def rectangle_map(
+    mesh: SheetMesh, corners: ArrayLike, region: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+) -> NDArray[np.float64]:
+    """The harmonic map of the sheet onto the rectangle ``region`` (eq. 1): uv (N, 2).
+
+    Parameters
+    ----------
+    mesh : SheetMesh
+        Without holes.
+    corners : (4,) int
+        Vertex indices (a, c, b, d) on ``mesh.boundary``, as `snap_to_boundary` gives them; around the
+        boundary they must come as a → c → d → b (see the module notes).
+    region : (u0, v0, u1, v1)
+        The rectangle: a goes to (u0, v0), c to (u1, v0), d to (u1, v1), b to (u0, v1).
+
+    Returns
+    -------
+    uv : (N, 2) float64
+        Boundary vertices on the rectangle's sides by arc length, interior vertices harmonic.
+
+    Raises
+    ------
+    SheetError
+        For a mesh with holes, corners out of order, or a bad region.
+    """
+    if mesh.holes:
+        raise SheetError(
+            f"rectangle_map: the mesh has {len(mesh.holes)} hole(s); a rectangle parameterisation needs a "
+            "sheet without holes (mesh Polygon(outline.exterior) to roll this shape)"
+        )
+    u0, v0, u1, v1 = _check_region(region)
+    pos = _corner_positions(mesh, corners)
+    n_b = len(mesh.boundary)
+    verts = mesh.vertices
+    # the boundary from a, once round: arcs a→c, c→d, d→b, b→a end at offsets oc, od, ob, n_b
+    ring = np.roll(mesh.boundary, -int(pos[0]))
+    oc, ob, od = (pos[1:] - pos[0]) % n_b
+    xy = verts[ring]
+    step = np.linalg.norm(np.roll(xy, -1, axis=0) - xy, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(step)])
+    starts = np.array([0, oc, od, ob])
+    ends = np.array([oc, od, ob, n_b])
+    k = np.arange(n_b)
+    arc = np.searchsorted(starts, k, side="right") - 1
+    t = (cum[k] - cum[starts[arc]]) / (cum[ends[arc]] - cum[starts[arc]])
+    du, dv = u1 - u0, v1 - v0
+    ring_uv = np.empty((n_b, 2))
+    ring_uv[:, 0] = np.choose(arc, [u0 + t * du, np.full(n_b, u1), u1 - t * du, np.full(n_b, u0)])
+    ring_uv[:, 1] = np.choose(arc, [np.full(n_b, v0), v0 + t * dv, np.full(n_b, v1), v1 - t * dv])
+
+    uv = np.zeros((len(verts), 2))
+    uv[ring] = ring_uv
+    if mesh.on_boundary.all():
+        return uv
+    system = _inner_system(mesh)
+    uv[system.inner] = system.solve(uv, mesh.on_boundary)
+    return uv
+
+
+class _InnerSystem:
+    """The interior block of a mesh's cotangent Laplacian, factorised, with the weights for the
+    right-hand side: it depends on the mesh alone, not on the corners or the region."""
+
+    def __init__(self, mesh: SheetMesh) -> None:
+        vertices = mesh.vertices
+        i, j, w = _cot_weights(vertices, mesh.triangles)
+        self.i, self.j, self.w = i, j, w
+        n_all = len(vertices)
+        self.inner = np.flatnonzero(~mesh.on_boundary)
+        n = len(self.inner)
+        number = np.full(n_all, -1, dtype=np.int64)
+        number[self.inner] = np.arange(n)
+        diag = (np.bincount(i, weights=w, minlength=n_all) + np.bincount(j, weights=w, minlength=n_all))[self.inner]
+        ri = number[i]
+        rj = number[j]
+        both = (ri >= 0) & (rj >= 0)
+        ri, rj, wb = ri[both], rj[both], w[both]
+        diag_idx = np.arange(n)
+        rows = np.concatenate([ri, rj, diag_idx]).astype(np.int32)
+        cols = np.concatenate([rj, ri, diag_idx]).astype(np.int32)
+        a = sp.csc_matrix((np.concatenate([-wb, -wb, diag]), (rows, cols)), shape=(n, n))
+        try:
+            # symmetric with a dominant diagonal: a symmetric ordering and small supernodes are the
+            # fastest SuperLU settings for these meshes (measured from 2 to 8 thousand unknowns)
+            self.lu = spla.splu(a, permc_spec="MMD_AT_PLUS_A", relax=1, panel_size=1, options={"SymmetricMode": True})
+        except RuntimeError as exc:
+            raise SheetError(
+                f"rectangle_map: the cotangent system of {n} interior vertices is singular ({exc})"
+            ) from exc
+
+    def solve(self, values: NDArray[np.float64], fixed: NDArray[np.bool_]) -> NDArray[np.float64]:
+        """Values (I, 2) at the inner vertices with ``L x = 0`` there, ``values`` (N, 2) kept where ``fixed``.
+
+        Row by row, ``L_II x_I = −L_IF x_F`` reads
+        ``Σ_j w_ij x_i − Σ_{j inner} w_ij x_j = Σ_{j fixed} w_ij x_j``.
+        """
+        i, j, w = self.i, self.j, self.w
+        n_all = len(values)
+        known = np.where(fixed[:, None], values, 0.0)  # zero at inner vertices: only fixed ones add up
+        rhs = np.empty((len(self.inner), 2))
+        for k in range(2):
+            pulled = np.bincount(i, weights=w * known[j, k], minlength=n_all)
+            pulled += np.bincount(j, weights=w * known[i, k], minlength=n_all)
+            rhs[:, k] = pulled[self.inner]
+        x = self.lu.solve(rhs)
+        if not np.isfinite(x).all():
+            raise SheetError(
+                f"rectangle_map: the cotangent system of {len(self.inner)} interior vertices has no finite solution"
+            )
+        return np.asarray(x, dtype=np.float64)
+
+
+# the factorised system of each live mesh: the roller maps the front and the back, and the artist may
+# mark the corners again, on one mesh; the entry goes with the mesh
+_SYSTEMS: weakref.WeakKeyDictionary[SheetMesh, _InnerSystem] = weakref.WeakKeyDictionary()
+
+
+def _inner_system(mesh: SheetMesh) -> _InnerSystem:
+    system = _SYSTEMS.get(mesh)
+    if system is None:
+        system = _SYSTEMS[mesh] = _InnerSystem(mesh)
+    return system
+
+
+def flipped_triangles(uv: ArrayLike, triangles: ArrayLike) -> NDArray[np.int64]:
+    """Indices of the triangles whose signed area in ``uv`` is ≤ 0: (F,) int64.
+
+    The mesh's triangles are positive in (x, y) (`SheetMesh`), so these are the ones the map turned over
+    or squashed flat.
+
+    Parameters
+    ----------
+    uv : (N, 2) float
+    triangles : (M, 3) int
+    """
+    return np.flatnonzero(signed_areas(np.asarray(uv, dtype=np.float64), np.asarray(triangles, dtype=np.int64)) <= 0.0)

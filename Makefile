@@ -41,7 +41,7 @@ readme-images: $(VENV)/.installed
 	$(BIN)/twofold turntable head -o docs/images/head-turntable.gif --frames 36 --pitch 10 --size 256 --no-progress
 	$(BIN)/twofold import svg docs/examples/svg-views/front.svg@0,0 docs/examples/svg-views/side.svg@90,0 \
 		docs/examples/svg-views/top.svg@0,-90 -o build/readme/pip.json
-	$(BIN)/twofold sheet build/readme/pip.json -o docs/images/pip-views.png --columns 6 --size 160
+	$(BIN)/twofold views build/readme/pip.json -o docs/images/pip-views.png --columns 6 --size 160
 	$(BIN)/twofold render-scene house-flyby -o docs/images/house-flyby.gif --size 320 --fps 12 --no-progress
 
 lint: $(VENV)/.installed-test

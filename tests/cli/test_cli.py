@@ -170,10 +170,10 @@ def test_demo_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 def test_sheet(ball_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "sheet.png"
-    code, _, _ = run(["sheet", str(ball_file), "-o", str(out), "--size", "64", "--columns", "6"], capsys)
+    code, _, _ = run(["views", str(ball_file), "-o", str(out), "--size", "64", "--columns", "6"], capsys)
     assert code == 0
     assert iio.imread(out).shape[1] >= 6 * 64
-    code, _, err = run(["sheet", str(ball_file), "-o", str(tmp_path / "sheet.gif")], capsys)
+    code, _, err = run(["views", str(ball_file), "-o", str(tmp_path / "sheet.gif")], capsys)
     assert code == 1 and "unknown output kind" in err
 
 

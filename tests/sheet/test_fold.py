@@ -122,3 +122,21 @@ def test_the_refined_crease_follows_the_bezier_and_keeps_the_far_part() -> None:
     np.testing.assert_allclose(w.after[far], w.before[far], atol=0.1)
     flat = fold_pieces(flat_sheet(CARD), (120, -10), (120, 130), (180, 60), 0.0)
     assert all(p.warp is None for p in flat.pieces)
+
+
+def test_in_between_fold_lines_slide_along_the_border() -> None:
+    from twofold.sheet.fold import fold_line_at
+
+    keys = [(0.0, np.array([[200.0, 80.0], [160.0, 120.0]])),  # cuts the bottom-right corner
+            (1.0, np.array([[200.0, 0.0], [80.0, 120.0]]))]
+    a, b = fold_line_at(keys, 0.0, CARD)
+    np.testing.assert_allclose([a, b], keys[0][1])
+    mid = fold_line_at(keys, 0.5, CARD)
+    border = CARD.exterior
+    for p in mid:
+        assert border.distance(shapely.Point(p)) < 1e-9  # the ends stay on the border
+    ends = sorted(map(tuple, np.round(mid, 6)))
+    # the right end slid up the right side from y 80 to 40, the bottom end left from x 160 to 120
+    np.testing.assert_allclose(ends, [(120.0, 120.0), (200.0, 40.0)], atol=1e-6)
+    with pytest.raises(SheetError, match="misses the shape"):
+        fold_line_at([(0.0, np.array([[300.0, 0.0], [300.0, 1.0]])), (1.0, keys[1][1])], 0.5, CARD)

@@ -314,3 +314,65 @@ def _crease_warp(flaps: list[Piece], crease: tuple[NDArray[np.float64], NDArray[
     targets[on] = _bezier_at(ctrl, np.clip(along[handles][on], 0.0, 1.0))
     after = ArapSolver(v, mesh.triangles, handles).solve(targets)
     return Warp(np.asarray(v), after, np.asarray(mesh.triangles))
+
+
+def _boundary_params(ring: shapely.LineString, p0: NDArray[np.float64], p1: NDArray[np.float64],
+                     reach: float) -> tuple[float, float] | None:
+    """Where the line p0–p1 (extended) first and last meets ``ring``: arc-length parameters along it."""
+    u = (p1 - p0) / float(np.hypot(*(p1 - p0)))
+    line = shapely.LineString([p0 - u * reach, p0 + u * reach])
+    pts = shapely.get_coordinates(ring.intersection(line))
+    if len(pts) < 2:
+        return None
+    along = (pts - p0) @ u
+    first, last = pts[int(np.argmin(along))], pts[int(np.argmax(along))]
+    return float(ring.project(shapely.Point(first))), float(ring.project(shapely.Point(last)))
+
+
+def fold_line_at(keys: list[tuple[float, NDArray[np.float64]]], time: float,
+                 region: shapely.Geometry, where: str = "fold") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The fold line at ``time`` from keyed lines (time, (2, 2)), in-betweens moved along ``region``'s border.
+
+    As in Yeh et al. Fig. 11, a key line is taken where it crosses the border of the region it folds
+    (its two outermost crossings); between two keys each end slides along the border, the shorter way
+    round, and the in-between line joins the two. Before the first key and after the last the line holds.
+    """
+    keys = sorted(keys, key=lambda k: k[0])
+    if len(keys) == 1 or time <= keys[0][0]:
+        line = keys[0][1]
+        return line[0], line[1]
+    if time >= keys[-1][0]:
+        line = keys[-1][1]
+        return line[0], line[1]
+    k = int(np.searchsorted([t for t, _ in keys], time, side="right")) - 1
+    (t0, l0), (t1, l1) = keys[k], keys[k + 1]
+    f = (time - t0) / (t1 - t0)
+    poly = _component(region, (l0[0] + l0[1]) / 2.0)
+    if poly.is_empty:
+        raise SheetError(f"{where}: nothing of the shape is left to fold along")
+    ring = shapely.LineString(poly.exterior.coords)
+    minx, miny, maxx, maxy = poly.bounds
+    reach = 4.0 * (max(maxx - minx, maxy - miny) + float(np.abs(np.r_[l0.ravel(), l1.ravel()]).max()) + 1.0)
+    a = _boundary_params(ring, l0[0], l0[1], reach)
+    b = _boundary_params(ring, l1[0], l1[1], reach)
+    for params, t, line in ((a, t0, l0), (b, t1, l1)):
+        if params is None:
+            raise SheetError(f"{where}: the fold line keyed at time {t:g}, through ({line[0][0]:g}, {line[0][1]:g}) "
+                             f"and ({line[1][0]:g}, {line[1][1]:g}), misses the shape")
+    assert a is not None and b is not None
+    total = ring.length
+
+    def toward(s: float, e: float) -> float:
+        d = (e - s) % total
+        return d if d <= total / 2 else d - total
+
+    straight = abs(toward(a[0], b[0])) + abs(toward(a[1], b[1]))
+    crossed = abs(toward(a[0], b[1])) + abs(toward(a[1], b[0]))
+    ends = (b[0], b[1]) if straight <= crossed else (b[1], b[0])
+    out = []
+    for s, e in zip(a, ends, strict=True):
+        q = ring.interpolate((s + f * toward(s, e)) % total)
+        out.append(np.array([q.x, q.y]))
+    if float(np.hypot(*(out[1] - out[0]))) < 1e-9:
+        raise SheetError(f"{where}: at time {time:g} the in-between fold line shrinks to a point")
+    return out[0], out[1]

@@ -1,0 +1,371 @@
+"""A double-sided sheet posed at a time: its art rolled, twisted, folded or dragged, as a `Frame`.
+
+`SheetEvaluator` reads the two SVGs once (the back laid on the front's side, fitted to its outline),
+meshes the silhouette (and each region of interest) once, and prepares each operation: the harmonic
+parameterisation and the art carried into the packed strip for a roll, the factorised manipulation
+engine for handles. `frame(time)` then samples the keyframes and builds the picture:
+
+- **roll**: the strip seen through the sliding window, mapped back through the region's mesh (posed by
+  the handles, if any); the rest of the sheet shows its front;
+- **twist**: the strip between the two lines, band by band: each band shows its side's art at full width
+  squeezed between its two curves (`twofold.sheet.twist`); art is mapped point by point, after splitting
+  long segments, so that straight edges bend with the curves. The strip's cross-section is the
+  silhouette's own at each x (the parameterisation for non-rectangular shapes), so a tapering leaf stays
+  tapered; beyond the lines' ends the sheet lies flat, and then the twist is closed there (flat at its
+  end) so that the two meet;
+- **folds**: the pieces of `twofold.sheet.fold`, each fold's line keyed along the border of what it
+  folds (Fig. 11), pieces painted by layer, each showing its side's art clipped to its region;
+- **handles**: the mesh posed as rigidly as possible with the handles at their keyed positions, the art
+  mapped through it.
+
+Operations combine as follows: handles may follow a roll; folds may follow folds. Anything else raises
+a `SheetError` that says the combination is not supported yet.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from twofold.errors import SheetError
+from twofold.frame import Drawable, Frame
+from twofold.sheet.art import Art, fit_back_to_front, map_points, mirrored, read_art
+from twofold.sheet.clip import RollingArt, clip_tree, densify, prefixed, to_drawables
+from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
+from twofold.sheet.mesh import SheetMesh, triangulate
+from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
+
+#: boundary mesh step when the sheet gives none, as a fraction of the silhouette's perimeter
+DEFAULT_STEP_FRACTION = 1.0 / 100.0
+#: the longest art segment before it is split for a curved map, in pixels
+MAX_SEGMENT_PX = 4.0
+#: samples along x of the silhouette's cross-section in a twist
+SECTION_SAMPLES = 257
+
+
+def _read_side(source: ArtSource, base: str, side: str) -> Art:
+    if source.text is not None:
+        return read_art(source.text.encode("utf-8"))
+    assert source.path is not None
+    path = Path(source.path)
+    return read_art(path if path.is_absolute() else Path(base) / path)
+
+
+def _track_value(track: object, time: float) -> NDArray[np.float64]:
+    from twofold.scene.keyframes import TrackCurve
+
+    curve = TrackCurve(track)  # type: ignore[arg-type]
+    return curve.sample(np.array([time]))[0]
+
+
+class SheetEvaluator:
+    """A sheet compiled for posing at any time; build once, call `frame`."""
+
+    def __init__(self, sheet: Sheet) -> None:
+        self.sheet = sheet
+        self.front = _read_side(sheet.front, sheet.base, "front")
+        back = _read_side(sheet.back, sheet.base, "back")
+        self.back, fitted = fit_back_to_front(self.front, mirrored(back))
+        self.warnings: list[str] = [*self.front.warnings, *back.warnings, *fitted]
+        self.silhouette = self.front.silhouette
+        out = sheet.output
+        self.width = float(out.width) if out.width is not None else float(self.front.width)
+        self.height = float(out.height) if out.height is not None else float(self.front.height)
+        kinds = [type(op).__name__.lower() for op in sheet.operations]
+        self._check_program(kinds)
+        self.ops = sheet.operations
+        self._mesh: SheetMesh | None = None
+        self._roll: tuple[Roll, RollingArt, SheetMesh, shapely.Geometry] | None = None
+        self._handles: tuple[Handles, object, NDArray[np.intp]] | None = None
+        self._twist: _TwistPlan | None = None
+        for i, op in enumerate(self.ops):
+            where = f"operations/{i} ({type(op).__name__.lower()}{' ' + repr(op.id) if op.id else ''})"
+            if isinstance(op, Roll):
+                self._roll = self._prepare_roll(op, where)
+            elif isinstance(op, Handles):
+                self._handles = self._prepare_handles(op, where)
+            elif isinstance(op, Twist):
+                self._twist = _TwistPlan(op, self.silhouette, where)
+
+    # ------------------------------------------------------------------------------------ preparing
+
+    @staticmethod
+    def _check_program(kinds: list[str]) -> None:
+        folds = [k for k in kinds if k == "fold"]
+        ok = (kinds in ([], ["roll"], ["twist"], ["handles"], ["roll", "handles"])
+              or (folds and len(folds) == len(kinds)))
+        if not ok:
+            raise SheetError(f"operations {' → '.join(kinds)}: this combination is not supported yet "
+                             "(supported: one roll, optionally followed by handles; one twist; handles alone; "
+                             "any number of folds)")
+
+    def _steps(self, region: shapely.Geometry) -> tuple[float, float | None]:
+        m = self.sheet.mesh
+        step = m.boundary_step if m.boundary_step is not None else region.length * DEFAULT_STEP_FRACTION
+        return float(step), m.interior_step
+
+    @property
+    def mesh(self) -> SheetMesh:
+        """The boundary-aware triangulation of the whole silhouette (built on first use)."""
+        if self._mesh is None:
+            self._mesh = triangulate(self.silhouette, *self._steps(self.silhouette))
+        return self._mesh
+
+    def _prepare_roll(self, op: Roll, where: str) -> tuple[Roll, RollingArt, SheetMesh, shapely.Geometry]:
+        from twofold.sheet.harmonic import rectangle_map, snap_to_boundary
+
+        region = self.silhouette
+        if op.roi is not None:
+            roi = shapely.Polygon(op.roi)
+            if not roi.is_valid or roi.area <= 0:
+                raise SheetError(f"{where}: the region of interest is not a simple polygon with an area")
+            region = _largest(region.intersection(roi))
+            if region.is_empty:
+                raise SheetError(f"{where}: the region of interest does not overlap the shape")
+        mesh = self.mesh if op.roi is None else triangulate(region, *self._steps(region))
+        corners, dist = snap_to_boundary(mesh, op.corners)
+        step = self._steps(region)[0]
+        for name, d, p in zip("acbd", dist, op.corners, strict=True):
+            if d > 2.0 * step:
+                self.warnings.append(f"{where}: corner {name} at ({p[0]:g}, {p[1]:g}) is {d:.3g} px from the "
+                                     "silhouette; it was moved onto it")
+        uv_front = rectangle_map(mesh, corners, (0.0, 0.0, 0.5, 1.0))
+        # the back continues the strip round the far edge (cd): the back's part behind that edge comes in
+        # first, so at the full amount the back shows as drawn, as a card turned over does
+        uv_back = np.stack([1.0 - uv_front[:, 0], uv_front[:, 1]], axis=1)
+        front = clip_tree(self.front.root, region)
+        back = clip_tree(self.back.root, region)
+        if front is None:
+            raise SheetError(f"{where}: the front has no art inside the region that rolls")
+        rolling = RollingArt(front, back, mesh.vertices, uv_front, uv_back, mesh.triangles)
+        rest = self.silhouette.difference(region) if op.roi is not None else shapely.Polygon()
+        return op, rolling, mesh, rest
+
+    def _prepare_handles(self, op: Handles, where: str) -> tuple[Handles, object, NDArray[np.intp]]:
+        from twofold.sheet.arap import ArapSolver
+
+        mesh = self._roll[2] if self._roll is not None else self.mesh
+        d2 = ((op.points[:, None, :] - mesh.vertices[None, :, :]) ** 2).sum(axis=2)
+        nearest = np.argmin(d2, axis=1)
+        if len(set(nearest.tolist())) < len(nearest):
+            raise SheetError(f"{where}: two handles fall on one mesh vertex; move them apart or make the mesh finer")
+        far = np.sqrt(d2[np.arange(len(nearest)), nearest])
+        for k, d in enumerate(far):
+            if d > 2.0 * self._steps(self.silhouette)[0]:
+                self.warnings.append(f"{where}: handle {k} at ({op.points[k][0]:g}, {op.points[k][1]:g}) is "
+                                     f"{d:.3g} px from the sheet; it holds the nearest point of it")
+        return op, ArapSolver(mesh.vertices, mesh.triangles, nearest), nearest
+
+    # ------------------------------------------------------------------------------------ posing
+
+    @property
+    def duration(self) -> float:
+        """Seconds: the sheet's own, else its last key (at least 1)."""
+        if self.sheet.duration is not None:
+            return float(self.sheet.duration)
+        last = 0.0
+        for op in self.ops:
+            tracks = [getattr(op, n) for n in ("amount", "angle", "positions") if hasattr(op, n)]
+            for t in tracks:
+                last = max(last, max(k.time for k in t.keys))
+            if isinstance(op, Fold):
+                last = max(last, max(k.time for k in op.line))
+        return max(last, 1.0)
+
+    def frame(self, time: float = 0.0) -> Frame:
+        """The sheet at ``time`` (seconds) as a frame: drawables back to front, in the output's size."""
+        if not math.isfinite(time):
+            raise SheetError(f"time must be a finite number, got {time!r}")
+        if self._roll is not None:
+            drawables = self._rolled(time)
+        elif self._twist is not None:
+            drawables = self._twist.drawables(self.front, self.back, float(_track_value(self._twist.op.amount,
+                                                                                          time)[0]))
+        elif self._handles is not None:
+            drawables = self._dragged(time)
+        else:
+            drawables = self._folded(time)
+        return Frame(self.width, self.height, self.sheet.output.background, tuple(drawables), time=time,
+                     warnings=tuple(self.warnings))
+
+    def _handle_positions(self, time: float) -> NDArray[np.float64] | None:
+        if self._handles is None:
+            return None
+        op, solver, nearest = self._handles
+        xy = _track_value(op.positions, time).reshape(-1, 2)
+        return solver.solve(xy)  # type: ignore[attr-defined,no-any-return]
+
+    def _rolled(self, time: float) -> list[Drawable]:
+        assert self._roll is not None
+        op, rolling, mesh, rest = self._roll
+        amount = float(np.clip(_track_value(op.amount, time)[0], 0.0, 1.0))
+        posed = self._handle_positions(time)
+        screen = mesh.vertices if posed is None else posed
+        node = rolling.roll(amount, screen, cylinder=op.cylinder, shading=1.0 if op.shading else 0.0)
+        out: list[Drawable] = []
+        if not rest.is_empty:
+            flat = clip_tree(prefixed(self.front.root, "front/"), rest)
+            if flat is not None:
+                out += to_drawables(flat)
+        return out + to_drawables(node)
+
+    def _dragged(self, time: float) -> list[Drawable]:
+        from twofold.sheet.clip import MeshLocator
+
+        posed = self._handle_positions(time)
+        assert posed is not None
+        mesh = self.mesh
+        rest = MeshLocator(mesh.vertices, mesh.triangles)
+        node = densify(prefixed(self.front.root, "front/"), rest.edge_length)
+        return to_drawables(map_points(node, lambda p: rest.interpolate(p, posed)))
+
+    def _folded(self, time: float) -> list[Drawable]:
+        pieces = flat_sheet(self.silhouette)
+        for i, op in enumerate(self.ops):
+            assert isinstance(op, Fold)
+            where = f"operations/{i} (fold{' ' + repr(op.id) if op.id else ''})"
+            angle = float(np.clip(_track_value(op.angle, time)[0], 0.0, 180.0))
+            if angle <= 0.0:
+                continue
+            roi = shapely.Polygon(op.roi) if op.roi is not None else None
+            shown = shapely.union_all([p.screen_region() for p in pieces if not p.edge_on])
+            region = shown if roi is None else shown.intersection(roi)
+            p0, p1 = fold_line_at([(k.time, k.line) for k in op.line], time, region, where)
+            refine = None if op.refine is None else (op.refine.theta_deg, op.refine.length)
+            pieces = fold_pieces(pieces, p0, p1, op.part, angle, op.direction, roi, refine, where).pieces
+        return self._paint(pieces)
+
+    def _paint(self, pieces: list[Piece]) -> list[Drawable]:
+        out: list[Drawable] = []
+        for k, p in enumerate(sorted(pieces, key=lambda q: q.layer)):
+            if p.edge_on:
+                continue
+            art = self.front if p.side == FRONT else self.back
+            clipped = clip_tree(art.root, p.region)
+            if clipped is None:
+                continue
+            node = prefixed(clipped, f"piece-{k}/{'front' if p.side == FRONT else 'back'}/")
+            if p.warp is not None:
+                node = densify(node, MAX_SEGMENT_PX)
+            out += to_drawables(map_points(node, p.place))
+        return out
+
+
+def _largest(geom: shapely.Geometry) -> shapely.Geometry:
+    parts = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon"]
+    return max(parts, key=lambda g: g.area) if parts else shapely.Polygon()
+
+
+class _TwistPlan:
+    """A twist's strip frame: x along the lines, the silhouette's cross-section at each x."""
+
+    def __init__(self, op: Twist, silhouette: shapely.Geometry, where: str) -> None:
+        self.op, self.where = op, where
+        (a0, a1), (b0, b1) = op.lines
+        axis = (a1 - a0) + (b1 - b0)
+        if float(np.hypot(*axis)) < 1e-9:
+            raise SheetError(f"{where}: the two lines run opposite ways; draw both in the same direction")
+        self.ex = axis / float(np.hypot(*axis))
+        self.ey = np.array([-self.ex[1], self.ex[0]])
+        # the first line is the strip's y = −1 side
+        if float((b0 + b1 - a0 - a1) @ self.ey) < 0:
+            self.ey = -self.ey
+        ends = np.array([a0, a1, b0, b1]) @ self.ex
+        self.x_lo, self.x_hi = float(ends.min()), float(ends.max())
+        self.length = self.x_hi - self.x_lo
+        if self.length < 1e-9:
+            raise SheetError(f"{where}: the twist lines have no length along the strip")
+        self.y_a = float(np.mean(np.array([a0, a1]) @ self.ey))
+        self.y_b = float(np.mean(np.array([b0, b1]) @ self.ey))
+        # the silhouette's cross-section inside the strip at sampled x: its own edges, for the parameterisation
+        xs = np.linspace(self.x_lo, self.x_hi, SECTION_SAMPLES)
+        lo, hi = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+        strip = shapely.Polygon([self._to_sheet(self.x_lo, self.y_a), self._to_sheet(self.x_hi, self.y_a),
+                                 self._to_sheet(self.x_hi, self.y_b), self._to_sheet(self.x_lo, self.y_b)])
+        inside = silhouette.intersection(strip)
+        if inside.is_empty:
+            raise SheetError(f"{where}: the strip between the two lines does not cross the shape")
+        span = max(abs(self.y_b - self.y_a), 1.0) * 4 + self.length
+        for k, x in enumerate(xs):
+            cut = shapely.LineString([self._to_sheet(x, self.y_a - span), self._to_sheet(x, self.y_b + span)])
+            pts = shapely.get_coordinates(inside.intersection(cut))
+            if len(pts):
+                across = pts @ self.ey
+                lo[k], hi[k] = across.min(), across.max()
+        good = np.isfinite(lo)
+        self.xs = xs[good]
+        self.lo, self.hi = lo[good], hi[good]
+        self.strip = strip
+        outside = silhouette.difference(strip)
+        # a flat sheet beyond the lines' end meets the twist only where it ends flat
+        self.closed = not outside.is_empty and outside.intersection(
+            shapely.LineString([self._to_sheet(self.x_hi, self.y_a), self._to_sheet(self.x_hi, self.y_b)]).buffer(1.0)
+        ).area > 1e-6
+        self.outside = outside
+
+    def _to_sheet(self, x: float, y: float) -> NDArray[np.float64]:
+        return x * self.ex + y * self.ey
+
+    def section(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return np.interp(x, self.xs, self.lo), np.interp(x, self.xs, self.hi)
+
+    def drawables(self, front: Art, back: Art, amount: float) -> list[Drawable]:
+        from twofold.sheet.twist import art_to_twisted, band_polygons, twist_pattern
+
+        op = self.op
+        pattern = twist_pattern(op.alpha, op.beta, amount, length=1.0, closed=self.closed)
+        out: list[Drawable] = []
+        if not self.outside.is_empty:
+            flat = clip_tree(prefixed(front.root, "flat/"), self.outside)
+            if flat is not None:
+                out += to_drawables(flat)
+        for band in band_polygons(pattern):
+            x0 = self.x_lo + band.x[0] * self.length
+            x1 = self.x_lo + band.x[-1] * self.length
+            if x1 - x0 < 1e-9:
+                continue
+            span = abs(self.y_b - self.y_a) * 4 + self.length
+            window = shapely.Polygon([self._to_sheet(x0, self.y_a - span), self._to_sheet(x1, self.y_a - span),
+                                      self._to_sheet(x1, self.y_b + span), self._to_sheet(x0, self.y_b + span)])
+            art = front if band.side == FRONT else back
+            clipped = clip_tree(art.root, window.intersection(self.strip))
+            if clipped is None:
+                continue
+            node = densify(prefixed(clipped, f"band-{band.band}/"), MAX_SEGMENT_PX)
+
+            def place(p: NDArray[np.float64], b: int = band.band) -> NDArray[np.float64]:
+                x = p @ self.ex
+                lo, hi = self.section(x)
+                width = np.where(hi - lo > 1e-9, hi - lo, 1.0)
+                t = np.clip(2.0 * ((p @ self.ey) - lo) / width - 1.0, -1.0, 1.0)
+                xn = np.clip((x - self.x_lo) / self.length, 0.0, 1.0)
+                y, _ = art_to_twisted(pattern, b, xn, t)
+                across = lo + (y + 1.0) / 2.0 * (hi - lo)
+                return x[:, None] * self.ex + across[:, None] * self.ey
+
+            out += to_drawables(map_points(node, place))
+        return out
+
+
+_CACHE: dict[int, tuple[Sheet, SheetEvaluator]] = {}
+
+
+def evaluator_for(sheet: Sheet) -> SheetEvaluator:
+    """The compiled evaluator of ``sheet`` (kept for the last few sheets posed)."""
+    hit = _CACHE.get(id(sheet))
+    if hit is not None and hit[0] is sheet:
+        return hit[1]
+    ev = SheetEvaluator(sheet)
+    if len(_CACHE) > 8:
+        _CACHE.clear()
+    _CACHE[id(sheet)] = (sheet, ev)
+    return ev
+
+
+def pose_sheet(sheet: Sheet, time: float = 0.0) -> Frame:
+    """``sheet`` at ``time`` as a `Frame`."""
+    return evaluator_for(sheet).frame(time)

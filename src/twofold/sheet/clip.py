@@ -78,10 +78,6 @@ __all__ = [
     "window_to_sheet",
 ]
 
-#: barycentric slack for "inside a triangle": points on a shared edge belong to either neighbour
-INSIDE_EPS = 1e-9
-#: grid cells per triangle of a `MeshLocator`: more cells, fewer triangles tested per point
-CELLS_PER_TRIANGLE = 4
 #: nearest triangles (by centroid) among which a point outside the mesh finds the closest
 SNAP_CANDIDATES = 8
 #: a box within this fraction of the window's size of its edge counts as inside or outside, not crossing:
@@ -97,22 +93,18 @@ SHADE_COLOR = "#000000"
 # point location in a triangle mesh
 
 
-def _within(l1: NDArray[np.float64], l2: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """Whether barycentric weights (λ1, λ2, 1 − λ1 − λ2) put a point in its triangle, edges included."""
-    return (l1 >= -INSIDE_EPS) & (l2 >= -INSIDE_EPS) & (l1 + l2 <= 1.0 + INSIDE_EPS)
-
-
 class MeshLocator:
-    """Vectorised point location in a triangle mesh, and barycentric interpolation over it.
+    """Point location in any triangle mesh, and barycentric interpolation over it.
 
-    vertices : (N, 2) float, triangles : (M, 3) int. Degenerate triangles (no area) are never found.
-    Triangles are bucketed in a uniform grid of about `CELLS_PER_TRIANGLE`·M cells by their bounding boxes;
-    a point tests the triangles of its cell, the one holding the cell's centre first. A point in no
-    triangle snaps to the closest point of the nearest of the `SNAP_CANDIDATES` triangles whose
-    centroids are nearest.
+    vertices : (N, 2) float, triangles : (M, 3) int (any orientation). Degenerate triangles (no area) are
+    never found. The search is the mesh's own grid (`twofold.sheet.mesh.TriangleGrid`); a point in no
+    triangle (the silhouette's curve between mesh vertices, flattening error) snaps to the closest point
+    of the nearest of the `SNAP_CANDIDATES` triangles whose centroids are nearest.
     """
 
     def __init__(self, vertices: ArrayLike, triangles: ArrayLike) -> None:
+        from twofold.sheet.mesh import TriangleGrid
+
         v = np.asarray(vertices, dtype=np.float64)
         t = np.asarray(triangles)
         if v.ndim != 2 or v.shape[1] != 2 or not np.isfinite(v).all():
@@ -131,55 +123,20 @@ class MeshLocator:
         good = np.abs(det) > 1e-12 * span * span
         if not good.any():
             raise SheetError("mesh triangles: every triangle is degenerate (no area)")
-        inv = np.where(good, 1.0 / np.where(good, det, 1.0), 0.0)
-        # λ1 = (e2y·dx − e2x·dy)/det, λ2 = (e1x·dy − e1y·dx)/det, λ0 = 1 − λ1 − λ2
-        self._coef = np.stack([p0[:, 0], p0[:, 1], e2[:, 1] * inv, -e2[:, 0] * inv, -e1[:, 1] * inv,
-                               e1[:, 0] * inv], axis=1)
         self._good = np.flatnonzero(good)
+        self._grid = TriangleGrid(v, t[self._good].astype(np.int64))
         self._centroids = v[t].mean(axis=1)
         self._kd: cKDTree | None = None
         self._outline: Any = None
 
-        lo, hi = v.min(axis=0), v.max(axis=0)
-        size = np.maximum(hi - lo, 1e-12 * span)
-        n = len(self._good) * CELLS_PER_TRIANGLE
-        gx = max(1, int(round(math.sqrt(n * size[0] / size[1]))))
-        gy = max(1, int(round(n / gx)))
-        self._lo, self._cell, self._grid = lo, size / [gx, gy], np.array([gx, gy])
-        corners = v[t[self._good]]
-        c0 = self._cell_of(corners.min(axis=1))
-        c1 = self._cell_of(corners.max(axis=1))
-        nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
-        count = nx * ny
-        owner = np.repeat(np.arange(len(self._good)), count)
-        k = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-        cx, cy = c0[owner, 0] + k % nx[owner], c0[owner, 1] + k // nx[owner]
-        cell = cy * gx + cx
-        # in each cell, the triangle holding the cell's centre first: most points stop at the first test
-        centre = self._lo + (np.stack([cx, cy], axis=1) + 0.5) * self._cell
-        holds = self._inside(centre, self._good[owner])
-        order = np.lexsort((~holds, cell))
-        self._cell_tris = self._good[owner[order]]
-        counts = np.bincount(cell, minlength=gx * gy)
-        self._cell_start = np.zeros(gx * gy + 1, dtype=np.intp)
-        np.cumsum(counts, out=self._cell_start[1:])
-        self._slots = int(counts.max())
-
-    def _cell_of(self, points: NDArray[np.float64]) -> NDArray[np.intp]:
-        c = np.floor((points - self._lo) / self._cell).astype(np.intp)
-        return np.clip(c, 0, self._grid - 1)
-
-    def _weights(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> tuple[NDArray[np.float64], ...]:
-        """Barycentric weights λ1, λ2 of ``points`` (P, 2) in triangles ``tri`` (P,) (λ0 = 1 − λ1 − λ2)."""
-        c = self._coef[tri]
-        dx, dy = points[:, 0] - c[:, 0], points[:, 1] - c[:, 1]
-        return c[:, 2] * dx + c[:, 3] * dy, c[:, 4] * dx + c[:, 5] * dy
-
-    def _inside(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> NDArray[np.bool_]:
-        return _within(*self._weights(points, tri))
-
     def _bary(self, points: NDArray[np.float64], tri: NDArray[np.intp]) -> NDArray[np.float64]:
-        l1, l2 = self._weights(points, tri)
+        a = self.vertices[self.triangles[tri, 0]]
+        e1 = self.vertices[self.triangles[tri, 1]] - a
+        e2 = self.vertices[self.triangles[tri, 2]] - a
+        d = points - a
+        det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        l1 = (d[:, 0] * e2[:, 1] - d[:, 1] * e2[:, 0]) / det
+        l2 = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
         return np.stack([1.0 - l1 - l2, l1, l2], axis=1)
 
     def locate(self, points: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -188,28 +145,10 @@ class MeshLocator:
         points : (P, 2) float → triangle (P,) int, weights (P, 3) float, each row ≥ 0 and summing to 1.
         """
         p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        tri = np.full(len(p), -1, dtype=np.intp)
-        bary = np.zeros((len(p), 3))
         if len(p) == 0:
-            return tri, bary
-        c = self._cell_of(p)
-        cell = c[:, 1] * self._grid[0] + c[:, 0]
-        start = self._cell_start[cell]
-        count = self._cell_start[cell + 1] - start
-        # slot k of every point's cell at once, for the points not found yet
-        todo = np.arange(len(p))
-        for k in range(self._slots):
-            todo = todo[count[todo] > k]
-            if len(todo) == 0:
-                break
-            cand = self._cell_tris[start[todo] + k]
-            l1, l2 = self._weights(p[todo], cand)
-            ok = _within(l1, l2)
-            found = todo[ok]
-            tri[found] = cand[ok]
-            bary[found, 1], bary[found, 2] = l1[ok], l2[ok]
-            todo = todo[~ok]
-        bary[:, 0] = 1.0 - bary[:, 1] - bary[:, 2]
+            return np.full(0, -1, dtype=np.intp), np.zeros((0, 3))
+        found, bary = self._grid.locate(p)
+        tri = np.where(found >= 0, self._good[np.maximum(found, 0)], -1).astype(np.intp)
         lost = np.flatnonzero(tri < 0)
         if len(lost):
             tri[lost], bary[lost] = self._snap(p[lost])

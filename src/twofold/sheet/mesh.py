@@ -154,9 +154,9 @@ class SheetMesh:
         return shapely.Polygon(self.vertices[self.boundary], [self.vertices[h] for h in self.holes])
 
     @cached_property
-    def _grid(self) -> _TriangleGrid:
+    def _grid(self) -> TriangleGrid:
         # the point-location index is derived from the (immutable) mesh, so the mesh may keep it
-        return _TriangleGrid(self.vertices, self.triangles)
+        return TriangleGrid(self.vertices, self.triangles)
 
     def locate(self, points: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
         """The triangle holding each point, and the point's barycentric coordinates in it.
@@ -192,7 +192,7 @@ def _unique_edges(triangles: NDArray[np.int64]) -> NDArray[np.int64]:
     return np.stack([keys // n, keys % n], axis=1)
 
 
-class _TriangleGrid:
+class TriangleGrid:
     """A uniform grid over the mesh: each cell lists the triangles whose bounding box touches it, the
     ones likeliest to hold a point of the cell (the one holding the cell's centre) first.
 

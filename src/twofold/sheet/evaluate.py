@@ -45,6 +45,8 @@ DEFAULT_STEP_FRACTION = 1.0 / 100.0
 MAX_SEGMENT_PX = 4.0
 #: samples along x of the silhouette's cross-section in a twist
 SECTION_SAMPLES = 257
+#: strips across a twisted band that draw its shading
+TWIST_SHADES = 6
 
 
 def _read_side(source: ArtSource, base: str, side: str) -> Art:
@@ -348,6 +350,41 @@ class _TwistPlan:
                 return x[:, None] * self.ex + across[:, None] * self.ey
 
             out += to_drawables(map_points(node, place))
+            if op.shading:
+                out += self._shading(band)
+        return out
+
+    def _shading(self, band: object) -> list[Drawable]:
+        """The bumped-normal shading of one band (`twofold.sheet.twist.shade_factor`) as translucent strips.
+
+        twofold paints flat fills, so the band is cut across into `TWIST_SHADES` strips, each black at the
+        opacity that darkens its colours by the shading at its middle (averaged along the band).
+        """
+        from twofold.model.core import Style
+        from twofold.sheet.twist import shade_factor
+
+        b = band  # a twist.BandPolygon
+        xs, lower, upper = b.x, b.lower, b.upper  # type: ignore[attr-defined]
+        x_px = self.x_lo + xs * self.length
+        lo, hi = self.section(x_px)
+        out = []
+        edges = np.linspace(0.0, 1.0, TWIST_SHADES + 1)
+        for k in range(TWIST_SHADES):
+            mid = 0.5 * (edges[k] + edges[k + 1])
+            dark = float(np.mean(1.0 - shade_factor(np.full(len(xs), mid), upper - lower)))
+            if dark < 0.02:
+                continue
+            y0 = lower + edges[k] * (upper - lower)
+            y1 = lower + edges[k + 1] * (upper - lower)
+            ring_y = np.concatenate([y0, y1[::-1]])
+            ring_x = np.concatenate([x_px, x_px[::-1]])
+            lo_r, hi_r = np.concatenate([lo, lo[::-1]]), np.concatenate([hi, hi[::-1]])
+            across = lo_r + (ring_y + 1.0) / 2.0 * (hi_r - lo_r)
+            ring = ring_x[:, None] * self.ex + across[:, None] * self.ey
+            from twofold.evaluate.curves import polyline_to_bezier
+
+            out.append(Drawable(f"twist-shade-{b.band}-{k}", polyline_to_bezier(ring, True), True,  # type: ignore[attr-defined]
+                                Style(fill="#000000", stroke=None, stroke_width=0.0, opacity=dark), 0.0))
         return out
 
 

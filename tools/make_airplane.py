@@ -41,7 +41,6 @@ order can switch between two extreme frames without a gap. Derived views are off
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
@@ -580,10 +579,7 @@ def check(model: Model) -> list[str]:
 
 
 def preview(model: Model, out: Path) -> list[Path]:
-    from twofold.render.sheet import write_contact_sheet
-
-    out.mkdir(parents=True, exist_ok=True)
-    rows = {
+    rows: dict[str, list[tuple[float, ...]]] = {
         "turn-p0": [(y, 0) for y in range(-180, 180, 15)],
         "turn-m20": [(y, -20) for y in range(-180, 180, 15)],
         "turn-m30": [(y, -30) for y in range(-180, 180, 15)],
@@ -592,33 +588,17 @@ def preview(model: Model, out: Path) -> list[Path]:
         + [(y, -60) for y in (45, -135)],
         "keys": list(VIEWS),
     }
-    written = []
-    for row, views in rows.items():
-        frames, prev = [], None
-        for y, p in views:
-            prev = model.pose(yaw=y, pitch=p, previous=prev)
-            frames.append(prev)
-        path = out / f"airplane_{row}.png"
-        write_contact_sheet(frames, path, columns=8 if row == "keys" else 6, cell_size=200, labels="view")
-        written.append(path)
-    return written
+    from authoring import contact_rows
+
+    return contact_rows(model, rows, out, "airplane", columns=lambda row: 8 if row == "keys" else 6)
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--preview", type=Path, help="also render turntables and views from above into this folder")
-    args = ap.parse_args(argv)
-    model = airplane_model()
-    print(f"airplane: {len(model.strokes)} strokes, {len(model.extreme_frames)} extreme frames")
-    print("\n".join(check(model)))
-    twofold.save(model, OUT)
-    again = twofold.load(OUT)
-    assert len(again.strokes) == len(model.strokes)
-    print(f"  wrote {OUT.relative_to(ROOT)}")
-    if args.preview:
-        for p in preview(again, args.preview):
-            print(f"  {p}")
-    return 0
+    from authoring import run
+
+    return run(argv, __doc__.splitlines()[0], airplane_model, OUT, ROOT,
+               lambda m: f"airplane: {len(m.strokes)} strokes, {len(m.extreme_frames)} extreme frames", check, preview,
+               "also render turntables and views from above into this folder")
 
 
 if __name__ == "__main__":

@@ -25,7 +25,6 @@ the walls in every view, openings glued to their wall and the chimney to its roo
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
@@ -264,17 +263,10 @@ def preview(model: Model, out: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--preview", type=Path, help="also render contact sheets of views into this folder")
-    args = ap.parse_args(argv)
-    model = house_model()
-    twofold.save(model, OUT)
-    again = twofold.load(OUT)
-    print(f"house: {len(again.strokes)} strokes; wrote {OUT.relative_to(ROOT)}")
-    if args.preview:
-        for p in preview(again, args.preview):
-            print(f"  {p}")
-    return 0
+    from authoring import run
+
+    return run(argv, __doc__.splitlines()[0], house_model, OUT, ROOT, lambda m: f"house: {len(m.strokes)} strokes",
+               None, preview, "also render contact sheets of views into this folder")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""The sample models bundled with twofold: a cartoon head and a toy rocket.
+"""The sample models bundled with twofold: a cartoon head, a toy rocket, a house, an airplane and a hand.
 
 ``SAMPLES`` names them; ``sample_path(name)`` is the path of one, ready for `twofold.load`::
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from twofold.errors import SheetError
@@ -189,6 +189,8 @@ def test_thin_and_sharp_shapes_mesh() -> None:
     step=st.sampled_from([3.0, 5.0, 8.0]),
     ratio=st.sampled_from([1.0, 3.0, 8.0]),
 )
+# rows from seven sides meet in a crowd of interior points at the middle of this one
+@example(radii=[121.25, 104.0, 70.0, 121.0, 110.0, 155.5, 155.25], step=3.0, ratio=1.0)
 def test_random_star_shapes_mesh_cleanly(radii: list[float], step: float, ratio: float) -> None:
     th = np.linspace(0.0, 2.0 * np.pi, len(radii), endpoint=False)
     r = np.asarray(radii)

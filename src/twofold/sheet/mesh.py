@@ -482,20 +482,22 @@ def _graded_points(
     if len(pts) < 2:
         return pts
     reach = CLEARANCE * float(spacing.max())
-    dist_nb, nb = cKDTree(pts).query(pts, k=min(4, len(pts)), distance_upper_bound=reach)
-    me = np.arange(len(pts))[:, None]
-    # the point itself is among its neighbours, not always first (a duplicate ties with it)
-    found = np.isfinite(dist_nb) & (nb != me)
-    nb = np.where(found, nb, 0)
-    close = found & (dist_nb < CLEARANCE * np.minimum(spacing[:, None], spacing[nb]))
-    # of two points too near, the one in the finer row wins (it fits the boundary); in a row, the first
-    loses = (close & ((rank[nb] < rank[:, None]) | ((rank[nb] == rank[:, None]) & (nb < me)))).any(axis=1)
-    pts = pts[~loses]
-    # a crowd of more than four coincident points would slip through; the triangulation refuses twins
-    order = np.lexsort((pts[:, 1], pts[:, 0]))
-    twin = np.zeros(len(pts), dtype=bool)
-    twin[order[1:]] = (np.diff(pts[order], axis=0) == 0).all(axis=1)
-    return pts[~twin]
+    pairs = cKDTree(pts).query_pairs(reach, output_type="ndarray")  # (Q, 2), i < j
+    if len(pairs) == 0:
+        return pts
+    i, j = pairs[:, 0], pairs[:, 1]
+    near = np.hypot(*(pts[i] - pts[j]).T) < CLEARANCE * np.minimum(spacing[i], spacing[j])
+    i, j = i[near], j[near]
+    # of two points too near, the one in the finer row wins (it fits the boundary); in a row, the first.
+    # Where rows from several sides meet, a crowd of points is thinned one pair at a time, finest pairs
+    # first, skipping pairs whose loser or winner is gone already (the crowd may be any size)
+    loser = np.where(rank[i] > rank[j], i, j)
+    winner = np.where(loser == i, j, i)
+    gone = np.zeros(len(pts), dtype=bool)
+    for k in np.argsort(np.minimum(rank[i], rank[j]), kind="stable").tolist():
+        if not gone[winner[k]]:
+            gone[loser[k]] = True
+    return pts[~gone]
 
 
 # --------------------------------------------------------------------------------------------------

@@ -31,6 +31,7 @@ bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/bench_scene.py
 	$(BIN)/python benchmarks/bench_skeleton.py
 	$(BIN)/python benchmarks/bench_sheet_arap.py
+	$(BIN)/python benchmarks/bench_sheet.py
 
 # the pictures in README.md, made by the tool itself from the bundled sample
 readme-images: $(VENV)/.installed

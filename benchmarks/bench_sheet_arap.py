@@ -19,7 +19,7 @@ from scipy.spatial import Delaunay
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from timing import median_seconds  # noqa: E402
+from timing import dragging, median_seconds  # noqa: E402
 from twofold.sheet.arap import ArapSolver  # noqa: E402
 
 PAPER_SOLVE_S = 0.018
@@ -47,14 +47,7 @@ def main() -> int:
     for name, handles in (("4 handles", np.array(corners)), ("48 handles", many)):
         t_build = median_seconds(lambda: ArapSolver(v, t, handles), 3, repeat=5)
         solver = ArapSolver(v, t, handles)
-        drags = iter(range(10**9))
-
-        def one_drag() -> object:
-            # a new drag position every call, as in an interactive drag
-            k = next(drags)
-            target = v[handles].copy()
-            target[0] += (40.0 * np.cos(0.01 * k), 40.0 * np.sin(0.01 * k))
-            return solver.solve(target)
+        one_drag = dragging(solver, v, handles)
 
         t_solve = median_seconds(one_drag, 200)
         t_step1 = median_seconds(lambda: solver.similarity_step(v[handles]), 200)

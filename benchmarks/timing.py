@@ -17,3 +17,20 @@ def median_seconds(fn: Callable[[], object], number: int, repeat: int = 7) -> fl
             fn()
         runs.append((time.perf_counter() - t0) / number)
     return statistics.median(runs)
+
+
+def dragging(solver: object, rest_xy: object, handles: object) -> Callable[[], object]:
+    """One drag of an ARAP solver per call: the first handle moves on a circle, a new position every call,
+    as in an interactive drag; the others stay."""
+    import numpy as np
+
+    calls = iter(range(10**9))
+    rest = np.asarray(rest_xy)[np.asarray(handles)]
+
+    def one_drag() -> object:
+        k = next(calls)
+        target = rest.copy()
+        target[0] += (40.0 * np.cos(0.01 * k), 40.0 * np.sin(0.01 * k))
+        return solver.solve(target)  # type: ignore[attr-defined]
+
+    return one_drag

@@ -91,3 +91,18 @@ def test_operations_that_do_not_combine_are_refused() -> None:
                                 Fold((FoldLineKey(0, [[130, -10], [130, 130]]),), [180, 60], Track.constant(90))))
     with pytest.raises(SheetError, match="not supported yet"):
         SheetEvaluator(mixed)
+
+
+def test_a_stroke_across_a_fold_never_reaches_past_the_crease(tmp_path: Path) -> None:
+    svg = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">'
+           '<rect x="0" y="0" width="200" height="100" fill="#eeeeee"/>'
+           '<path d="M 20 50 L 180 50" stroke="#000000" stroke-width="10" fill="none"/></svg>')
+    side = ArtSource(text=svg)
+    fold = Sheet(side, side, (Fold((FoldLineKey(0, [[100, -10], [100, 110]]),), [150, 50], Track.constant(180),
+                                   "backward", refine=None),))
+    frame = pose_sheet(fold, 0.0)
+    xs = np.concatenate([d.points[:, 0] for d in frame.drawables])
+    assert xs.max() <= 100.0 + 1e-6  # the line, 10 px wide, stops at the crease with the paper
+    # and the line is still there, as an area of its colour on the part that stayed
+    line = [d for d in frame.drawables if d.style.fill == "#000000"]
+    assert line and max(d.points[:, 0].max() for d in line) == pytest.approx(100.0, abs=1e-6)

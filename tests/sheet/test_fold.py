@@ -109,19 +109,26 @@ def test_the_refined_crease_follows_the_bezier_and_keeps_the_far_part() -> None:
     np.testing.assert_allclose([p1, p2], [[120, 0], [120, 120]], atol=1e-6)
     flap = [p for p in r.pieces if p.layer > 0][0]
     assert flap.warp is not None
-    w = flap.warp
-    on = np.abs(w.before[:, 0] - 120.0) < 1e-6
+    crease = np.c_[np.full(121, 120.0), np.linspace(0.0, 120.0, 121)]
+    shown = flap.place(crease)
     # the crease bulges away from the turned part (which now lies at x < 120), up to the curve's depth
-    assert (w.after[on, 0] >= 120.0 - 1e-6).all() and w.after[on, 0].max() > 120.0 + 10.0
+    assert (shown[:, 0] >= 120.0 - 1e-6).all() and shown[:, 0].max() > 120.0 + 10.0
     ctrl = bezier_crease(np.array([120.0, 0.0]), np.array([120.0, 120.0]), np.array([1.0, 0.0]), 45.0, 60.0)
-    s = np.linspace(0, 1, 101)[:, None]
+    s = np.linspace(0, 1, 201)[:, None]
     curve = ((1 - s) ** 3 * ctrl[0] + 3 * (1 - s) ** 2 * s * ctrl[1] + 3 * (1 - s) * s**2 * ctrl[2] + s**3 * ctrl[3])
-    dist = np.min(np.linalg.norm(w.after[on][:, None, :] - curve[None], axis=2), axis=1)
-    assert dist.max() < 1.5  # on the curve, up to the soft handles and the sampling of the curve
-    far = w.before[:, 0] < 120.0 - 60.0 - 1e-6
-    np.testing.assert_allclose(w.after[far], w.before[far], atol=0.1)
+    dist = np.min(np.linalg.norm(shown[:, None, :] - curve[None], axis=2), axis=1)
+    assert dist.max() < 1.5  # on the curve, up to the soft handles and the mesh's straight edges
+    far = np.array([[198.0, 20.0], [198.0, 100.0]])
+    np.testing.assert_allclose(flap.place(far), [[42.0, 20.0], [42.0, 100.0]], atol=0.05)  # mirrored, unbent
     flat = fold_pieces(flat_sheet(CARD), (120, -10), (120, 130), (180, 60), 0.0)
     assert all(p.warp is None for p in flat.pieces)
+
+
+def test_the_refinement_is_factorised_once_per_region_and_crease() -> None:
+    cache: dict[object, object] = {}
+    for angle in (60.0, 120.0, 180.0):
+        fold_pieces(flat_sheet(CARD), (120, -10), (120, 130), (180, 60), angle, cache=cache)
+    assert len(cache) == 1
 
 
 def test_in_between_fold_lines_slide_along_the_border() -> None:
@@ -140,3 +147,14 @@ def test_in_between_fold_lines_slide_along_the_border() -> None:
     np.testing.assert_allclose(ends, [(120.0, 120.0), (200.0, 40.0)], atol=1e-6)
     with pytest.raises(SheetError, match="misses the shape"):
         fold_line_at([(0.0, np.array([[300.0, 0.0], [300.0, 1.0]])), (1.0, keys[1][1])], 0.5, CARD)
+
+
+def test_a_lifting_stack_keeps_its_order_until_it_turns_over() -> None:
+    once = fold_pieces(flat_sheet(CARD), (120, 0), (120, 1), (180, 60), 180.0, refine=None).pieces
+    for angle, turned in ((45.0, False), (135.0, True)):
+        twice = fold_pieces(once, (0, 60), (1, 60), (60, 100), angle, refine=None).pieces
+        lifted = sorted((p for p in twice if p.layer > 1), key=lambda p: p.layer)
+        # the lower half's two layers, named by where they are on the flat card: its left half under the
+        # first flap (its right half, turned over it) while lifting; the other way once turned over
+        came_from = ["left" if p.region.bounds[2] <= 120.0 + 1e-6 else "right" for p in lifted]
+        assert came_from == (["right", "left"] if turned else ["left", "right"]), angle

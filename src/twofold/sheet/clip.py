@@ -46,7 +46,7 @@ What is decided here:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -356,12 +356,20 @@ def _clipper(window: Any) -> Any:
     return clip
 
 
-def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | None) -> list[ArtShape | None]:
-    """Each shape intersected with ``window``: fills as areas, strokes as lines; None where nothing is left."""
+def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | None,
+                 stroke_outlines: bool = False) -> list[ArtItem | None]:
+    """Each shape intersected with ``window``: fills as areas, strokes as lines; None where nothing is left.
+
+    ``stroke_outlines``: strokes become the filled areas they paint (their lines widened by half the
+    stroke width each way), clipped too, so that no stroke reaches past the window's edge; a shape with
+    a fill and a stroke then becomes a group of the two.
+    """
     clip = _clipper(window)
     fills = [i for i, s in enumerate(shapes) if s.filled]
     lines = [i for i, s in enumerate(shapes) if s.stroked]
     regions = clip(np.array([shapes[i].region for i in fills], dtype=object))
+    if stroke_outlines and lines:
+        return _clip_with_stroke_outlines(shapes, fills, lines, regions, clip, max_segment)
     # a ring's pieces that meet at its first point become one line again, so that its join is drawn
     strokes = shapely.line_merge(clip(np.array([shapes[i].linework for i in lines], dtype=object)))
     if max_segment is not None:
@@ -383,7 +391,7 @@ def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | N
         rings[i], region_of[i] = r, g
     for i, o in zip(lines, _lines_per_geometry(strokes), strict=True):
         opens[i] = o
-    out: list[ArtShape | None] = []
+    out: list[ArtItem | None] = []
     for i, (s, b) in enumerate(zip(shapes, box.tolist(), strict=True)):
         if not rings[i] and not opens[i]:
             out.append(None)
@@ -394,17 +402,61 @@ def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | N
     return out
 
 
+def _clip_with_stroke_outlines(shapes: Sequence[ArtShape], fills: list[int], lines: list[int], regions: Any,
+                               clip: Any, max_segment: float | None) -> list[ArtItem | None]:
+    """`_clip_shapes` with strokes painted as clipped areas."""
+    widths = np.array([shapes[i].style.stroke_width for i in lines], dtype=np.float64)
+    painted = shapely.buffer(np.array([shapes[i].linework for i in lines], dtype=object), widths / 2.0, quad_segs=4)
+    bands = clip(painted)
+    if max_segment is not None:
+        regions = shapely.segmentize(regions, max_segment)
+        bands = shapely.segmentize(bands, max_segment)
+    fill_of = dict(zip(fills, regions, strict=True))
+    band_of = dict(zip(lines, bands, strict=True))
+    out: list[ArtItem | None] = []
+    for i, shape in enumerate(shapes):
+        parts: list[ArtItem] = []
+        g = fill_of.get(i)
+        if g is not None and not g.is_empty:
+            rings = _rings_per_geometry(np.array([g], dtype=object))[0]
+            if rings:
+                parts.append(ArtShape(shape.id, tuple(rings), replace(shape.style, stroke=None), "evenodd", (),
+                                      False, _region=g))
+        b = band_of.get(i)
+        if b is not None and not b.is_empty:
+            rings = _rings_per_geometry(np.array([b], dtype=object))[0]
+            if rings:
+                style = replace(shape.style, fill=shape.style.stroke, stroke=None)
+                parts.append(ArtShape(f"{shape.id}-stroke" if parts else shape.id, tuple(rings), style, "evenodd",
+                                      (), False, _region=b))
+        out.append(None if not parts else parts[0] if len(parts) == 1 else ArtNode(shape.id, tuple(parts)))
+    return out
+
+
 def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
-              max_segment: float | None = None) -> ArtNode | None:
+              max_segment: float | None = None, stroke_outlines: bool = False) -> ArtNode | None:
     """The art below ``node`` inside ``window`` (a shapely Polygon), groups kept; None if nothing is left.
 
     Depth first: a subtree whose box lies inside the window is kept as it is, one whose box lies outside
     is dropped, and only shapes whose own boxes straddle the window's edge are clipped (together, in one
     shapely call). Clipped shapes are filled even–odd and stroked along their clipped outlines only.
     ``max_segment`` splits the clipped shapes' longer segments (the cut edges). ``stats`` counts.
+    ``stroke_outlines``: strokes that cross the window's edge become clipped filled areas (see
+    `_clip_shapes`), and a box counts as inside only with half the widest stroke's width to spare.
     """
     st = stats if stats is not None else ClipStats()
-    side = _box_side(window)
+    pad = 0.0
+    if stroke_outlines:
+        pad = 0.5 * max((sh.style.stroke_width for sh in node.shapes() if sh.stroked), default=0.0)
+    if pad > 0.0:
+        inner, outer = _box_side(window.buffer(-pad, join_style="mitre")), _box_side(window.buffer(pad))
+
+        def side(b: BBox) -> int:
+            if inner(b) > 0:
+                return 1
+            return -1 if outer(b) < 0 else 0
+    else:
+        side = _box_side(window)
     pending: list[ArtShape] = []
 
     def plan(item: ArtItem) -> ArtItem | int | _Open | None:
@@ -431,7 +483,7 @@ def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
         return open_node
 
     top = plan(node)
-    clipped = _clip_shapes(pending, window, max_segment) if pending else []
+    clipped = _clip_shapes(pending, window, max_segment, stroke_outlines) if pending else []
     st.shapes_clipped += len(pending)
     st.shapes_emptied += sum(c is None for c in clipped)
 
@@ -585,17 +637,24 @@ def prefixed(node: ArtNode, prefix: str) -> ArtNode:
 # drawables
 
 
-def to_drawables(node: ArtNode, *, depth: float = 0.0) -> list[Drawable]:
+def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDArray[np.float64]],
+                  NDArray[np.float64]] | None = None, prefix: str = "") -> list[Drawable]:
     """The shapes below ``node`` as `Drawable` s, in paint order: straight cubic segments, styles kept.
 
     A shape gives one closed drawable for its rings (fill, and stroke when ``stroke_rings``), and one open
     drawable for its stroked open paths, ``"<id>-stroke"`` when the shape has both, else ``"<id>"``. Ids
-    are made unique with ``-2``, ``-3``…
+    are made unique with ``-2``, ``-3``… ``point_map`` moves every point first (one call, (P, 2) → (P, 2):
+    what `map_points` does, without building a moved tree), and ``prefix`` goes before every id.
     """
     shapes = list(node.shapes())
     points, starts = tree_points(node)
     if len(points) == 0:
         return []
+    if point_map is not None:
+        moved = np.asarray(point_map(points), dtype=np.float64)
+        if moved.shape != points.shape:
+            raise SheetError(f"a point map returned shape {moved.shape} for points of shape {points.shape}")
+        points = moved
     closed = _closed_flags(node)
     counts = np.diff(starts)
     # every polyline as one open polyline (rings back at their first point), bridges between them
@@ -624,24 +683,29 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0) -> list[Drawable]:
 
     out: list[Drawable] = []
     j = 0
+    parts = [bez[x:y] for x, y in zip(a.tolist(), b.tolist(), strict=True)]
     for s in shapes:
         nr, no = len(s.rings), len(s.open_paths)
-        ring_parts = [bez[a[i]:b[i]] for i in range(j, j + nr)]
-        open_parts = [bez[a[i]:b[i]] for i in range(j + nr, j + nr + no)]
+        ring_parts = parts[j:j + nr]
+        open_parts = parts[j + nr:j + nr + no]
         j += nr + no
         fill_id: str | None = None
+        sid = prefix + s.id
         if ring_parts and (s.style.fill is not None or (s.stroke_rings and s.style.stroke is not None)):
             style = s.style
             if not s.stroke_rings and style.stroke is not None:
-                style = fill_only.setdefault(style, replace(style, stroke=None))
-            pts, subs = _joined(ring_parts)
-            fill_id = unique(s.id)
-            out.append(Drawable(fill_id, pts, True, style, depth, name=s.id, subpaths=subs, fill_rule=s.fill_rule))
+                got = fill_only.get(style)
+                style = got if got is not None else fill_only.setdefault(style, replace(style, stroke=None))
+            pts, subs = (ring_parts[0], ()) if nr == 1 else _joined(ring_parts)
+            fill_id = sid if sid not in used else unique(sid)
+            used.setdefault(fill_id, 1)
+            out.append(Drawable(fill_id, pts, True, style, depth, sid, subs, s.fill_rule))
         if open_parts and s.style.stroke is not None:
-            style = line_only.setdefault(s.style, replace(s.style, fill=None))
+            got = line_only.get(s.style)
+            style = got if got is not None else line_only.setdefault(s.style, replace(s.style, fill=None))
             pts, subs = _joined(open_parts)
-            line_id = unique(s.id if fill_id is None else f"{fill_id}-stroke")
-            out.append(Drawable(line_id, pts, False, style, depth, name=s.id, subpaths=subs))
+            line_id = unique(sid if fill_id is None else f"{fill_id}-stroke")
+            out.append(Drawable(line_id, pts, False, style, depth, name=sid, subpaths=subs))
     return out
 
 
@@ -711,6 +775,22 @@ class RollingArt:
             if shade is not None:
                 children.append(map_points(shade, lambda p: self.sheet.interpolate(p, screen)))
         return ArtNode("rolled", tuple(children))
+
+    def roll_drawables(self, amount: float, screen_xy: ArrayLike, *, cylinder: float = 0.0,
+                       shading: float = 0.0, bands: int = DEFAULT_BANDS) -> list[Drawable]:
+        """`roll` as drawables, the points mapped on the way (no moved tree is built): the same picture."""
+        a, k = _check_amount(amount), _check_cylinder(cylinder)
+        screen = _check_mesh_values("screen_xy", screen_xy, len(self.sheet.vertices))
+        clipped = clip_tree(self.strip, roll_window(a), max_segment=self.max_segment)
+        out: list[Drawable] = []
+        if clipped is not None:
+            out += to_drawables(clipped, point_map=lambda p: self.sheet.interpolate(
+                np.stack([sheet_u(p[:, 0], a, k), p[:, 1]], axis=1), screen))
+        if shading > 0.0:
+            shade = self._shading(a, k, shading, bands)
+            if shade is not None:
+                out += to_drawables(shade, point_map=lambda p: self.sheet.interpolate(p, screen))
+        return out
 
     def _shading(self, amount: float, cylinder: float, strength: float, bands: int) -> ArtNode | None:
         """The shading bands in the sheet's parameters, clipped to the painted part of the window."""

@@ -11,8 +11,8 @@ engine for handles. `frame(time)` then samples the keyframes and builds the pict
   squeezed between its two curves (`twofold.sheet.twist`); art is mapped point by point, after splitting
   long segments, so that straight edges bend with the curves. The strip's cross-section is the
   silhouette's own at each x (the parameterisation for non-rectangular shapes), so a tapering leaf stays
-  tapered; beyond the lines' ends the sheet lies flat, and then the twist is closed there (flat at its
-  end) so that the two meet;
+  tapered; past the lines' ends the sheet keeps the twist's state at that end (turned rigidly with it),
+  so that a twist ending inside the sheet still animates smoothly;
 - **folds**: the pieces of `twofold.sheet.fold`, each fold's line keyed along the border of what it
   folds (Fig. 11), pieces painted by layer, each showing its side's art clipped to its region;
 - **handles**: the mesh posed as rigidly as possible with the handles at their keyed positions, the art
@@ -33,8 +33,8 @@ from numpy.typing import NDArray
 
 from twofold.errors import SheetError
 from twofold.frame import Drawable, Frame
-from twofold.sheet.art import Art, fit_back_to_front, map_points, mirrored, read_art
-from twofold.sheet.clip import RollingArt, clip_tree, densify, prefixed, to_drawables
+from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
+from twofold.sheet.clip import RollingArt, clip_tree, densify, to_drawables
 from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
@@ -84,6 +84,9 @@ class SheetEvaluator:
         self._roll: tuple[Roll, RollingArt, SheetMesh, shapely.Geometry] | None = None
         self._handles: tuple[Handles, object, NDArray[np.intp]] | None = None
         self._twist: _TwistPlan | None = None
+        # computed state of folds, kept between frames: factorised crease refinements, split art
+        self._crease_cache: dict[object, object] = {}
+        self._dense_art: dict[int, ArtNode] = {}
         for i, op in enumerate(self.ops):
             where = f"operations/{i} ({type(op).__name__.lower()}{' ' + repr(op.id) if op.id else ''})"
             if isinstance(op, Roll):
@@ -91,7 +94,7 @@ class SheetEvaluator:
             elif isinstance(op, Handles):
                 self._handles = self._prepare_handles(op, where)
             elif isinstance(op, Twist):
-                self._twist = _TwistPlan(op, self.silhouette, where)
+                self._twist = _TwistPlan(op, self.silhouette, self.front, self.back, where)
 
     # ------------------------------------------------------------------------------------ preparing
 
@@ -185,8 +188,7 @@ class SheetEvaluator:
         if self._roll is not None:
             drawables = self._rolled(time)
         elif self._twist is not None:
-            drawables = self._twist.drawables(self.front, self.back, float(_track_value(self._twist.op.amount,
-                                                                                          time)[0]))
+            drawables = self._twist.drawables(float(_track_value(self._twist.op.amount, time)[0]))
         elif self._handles is not None:
             drawables = self._dragged(time)
         else:
@@ -207,13 +209,12 @@ class SheetEvaluator:
         amount = float(np.clip(_track_value(op.amount, time)[0], 0.0, 1.0))
         posed = self._handle_positions(time)
         screen = mesh.vertices if posed is None else posed
-        node = rolling.roll(amount, screen, cylinder=op.cylinder, shading=1.0 if op.shading else 0.0)
         out: list[Drawable] = []
         if not rest.is_empty:
-            flat = clip_tree(prefixed(self.front.root, "front/"), rest)
+            flat = clip_tree(self.front.root, rest, stroke_outlines=True)
             if flat is not None:
-                out += to_drawables(flat)
-        return out + to_drawables(node)
+                out += to_drawables(flat, prefix="front/")
+        return out + rolling.roll_drawables(amount, screen, cylinder=op.cylinder, shading=1.0 if op.shading else 0.0)
 
     def _dragged(self, time: float) -> list[Drawable]:
         from twofold.sheet.clip import MeshLocator
@@ -222,8 +223,8 @@ class SheetEvaluator:
         assert posed is not None
         mesh = self.mesh
         rest = MeshLocator(mesh.vertices, mesh.triangles)
-        node = densify(prefixed(self.front.root, "front/"), rest.edge_length)
-        return to_drawables(map_points(node, lambda p: rest.interpolate(p, posed)))
+        node = densify(self.front.root, rest.edge_length)
+        return to_drawables(node, point_map=lambda p: rest.interpolate(p, posed), prefix="front/")
 
     def _folded(self, time: float) -> list[Drawable]:
         pieces = flat_sheet(self.silhouette)
@@ -238,22 +239,33 @@ class SheetEvaluator:
             region = shown if roi is None else shown.intersection(roi)
             p0, p1 = fold_line_at([(k.time, k.line) for k in op.line], time, region, where)
             refine = None if op.refine is None else (op.refine.theta_deg, op.refine.length)
-            pieces = fold_pieces(pieces, p0, p1, op.part, angle, op.direction, roi, refine, where).pieces
+            pieces = fold_pieces(pieces, p0, p1, op.part, angle, op.direction, roi, refine, where,
+                                 self._crease_cache).pieces
         return self._paint(pieces)
+
+    def _dense(self, side: int) -> ArtNode:
+        """A side's art with long segments split, for maps that bend it (built on first use)."""
+        if side not in self._dense_art:
+            self._dense_art[side] = densify((self.front if side == FRONT else self.back).root, MAX_SEGMENT_PX)
+        return self._dense_art[side]
 
     def _paint(self, pieces: list[Piece]) -> list[Drawable]:
         out: list[Drawable] = []
         for k, p in enumerate(sorted(pieces, key=lambda q: q.layer)):
             if p.edge_on:
                 continue
-            art = self.front if p.side == FRONT else self.back
-            clipped = clip_tree(art.root, p.region)
+            # strokes that cross a piece's edge are painted as clipped areas, so that none reaches past it
+            if p.warp is None:
+                clipped = clip_tree((self.front if p.side == FRONT else self.back).root, p.region,
+                                    stroke_outlines=True)
+            else:
+                # a bent piece: long segments split (once per side) so that they follow the bend
+                clipped = clip_tree(self._dense(p.side), p.region, max_segment=MAX_SEGMENT_PX, stroke_outlines=True)
             if clipped is None:
                 continue
-            node = prefixed(clipped, f"piece-{k}/{'front' if p.side == FRONT else 'back'}/")
-            if p.warp is not None:
-                node = densify(node, MAX_SEGMENT_PX)
-            out += to_drawables(map_points(node, p.place))
+            prefix = f"piece-{k}/{'front' if p.side == FRONT else 'back'}/"
+            identity = p.warp is None and bool(np.array_equal(p.matrix, np.eye(3)))
+            out += to_drawables(clipped, point_map=None if identity else p.place, prefix=prefix)
         return out
 
 
@@ -265,8 +277,12 @@ def _largest(geom: shapely.Geometry) -> shapely.Geometry:
 class _TwistPlan:
     """A twist's strip frame: x along the lines, the silhouette's cross-section at each x."""
 
-    def __init__(self, op: Twist, silhouette: shapely.Geometry, where: str) -> None:
+    def __init__(self, op: Twist, silhouette: shapely.Geometry, front: Art, back: Art, where: str) -> None:
         self.op, self.where = op, where
+        self.front = front
+        # the twist's map is curved: long segments are split once here, not every frame
+        self.dense_front: ArtNode = densify(front.root, MAX_SEGMENT_PX)
+        self.dense_back: ArtNode = densify(back.root, MAX_SEGMENT_PX)
         (a0, a1), (b0, b1) = op.lines
         axis = (a1 - a0) + (b1 - b0)
         if float(np.hypot(*axis)) < 1e-9:
@@ -283,15 +299,20 @@ class _TwistPlan:
             raise SheetError(f"{where}: the twist lines have no length along the strip")
         self.y_a = float(np.mean(np.array([a0, a1]) @ self.ey))
         self.y_b = float(np.mean(np.array([b0, b1]) @ self.ey))
-        # the silhouette's cross-section inside the strip at sampled x: its own edges, for the parameterisation
-        xs = np.linspace(self.x_lo, self.x_hi, SECTION_SAMPLES)
-        lo, hi = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
-        strip = shapely.Polygon([self._to_sheet(self.x_lo, self.y_a), self._to_sheet(self.x_hi, self.y_a),
-                                 self._to_sheet(self.x_hi, self.y_b), self._to_sheet(self.x_lo, self.y_b)])
+        # the strip runs between the lines across, and along as far as the sheet goes: past the lines'
+        # ends the sheet keeps the twist's state at that end (turned rigidly with it), so that the twist
+        # animates smoothly even when it ends inside the sheet
+        along = shapely.get_coordinates(silhouette) @ self.ex
+        self.s_lo, self.s_hi = float(min(along.min(), self.x_lo)) - 1.0, float(max(along.max(), self.x_hi)) + 1.0
+        strip = shapely.Polygon([self._to_sheet(self.s_lo, self.y_a), self._to_sheet(self.s_hi, self.y_a),
+                                 self._to_sheet(self.s_hi, self.y_b), self._to_sheet(self.s_lo, self.y_b)])
         inside = silhouette.intersection(strip)
         if inside.is_empty:
             raise SheetError(f"{where}: the strip between the two lines does not cross the shape")
-        span = max(abs(self.y_b - self.y_a), 1.0) * 4 + self.length
+        # the silhouette's cross-section inside the strip at sampled x: its own edges, for the parameterisation
+        xs = np.linspace(self.s_lo, self.s_hi, SECTION_SAMPLES)
+        lo, hi = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+        span = max(abs(self.y_b - self.y_a), 1.0) * 4 + (self.s_hi - self.s_lo)
         for k, x in enumerate(xs):
             cut = shapely.LineString([self._to_sheet(x, self.y_a - span), self._to_sheet(x, self.y_b + span)])
             pts = shapely.get_coordinates(inside.intersection(cut))
@@ -302,12 +323,8 @@ class _TwistPlan:
         self.xs = xs[good]
         self.lo, self.hi = lo[good], hi[good]
         self.strip = strip
-        outside = silhouette.difference(strip)
-        # a flat sheet beyond the lines' end meets the twist only where it ends flat
-        self.closed = not outside.is_empty and outside.intersection(
-            shapely.LineString([self._to_sheet(self.x_hi, self.y_a), self._to_sheet(self.x_hi, self.y_b)]).buffer(1.0)
-        ).area > 1e-6
-        self.outside = outside
+        self.inside = inside
+        self.outside = silhouette.difference(strip)
 
     def _to_sheet(self, x: float, y: float) -> NDArray[np.float64]:
         return x * self.ex + y * self.ey
@@ -315,29 +332,32 @@ class _TwistPlan:
     def section(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return np.interp(x, self.xs, self.lo), np.interp(x, self.xs, self.hi)
 
-    def drawables(self, front: Art, back: Art, amount: float) -> list[Drawable]:
+    def drawables(self, amount: float) -> list[Drawable]:
         from twofold.sheet.twist import art_to_twisted, band_polygons, twist_pattern
 
         op = self.op
-        pattern = twist_pattern(op.alpha, op.beta, amount, length=1.0, closed=self.closed)
+        pattern = twist_pattern(op.alpha, op.beta, amount, length=1.0)
         out: list[Drawable] = []
         if not self.outside.is_empty:
-            flat = clip_tree(prefixed(front.root, "flat/"), self.outside)
+            flat = clip_tree(self.front.root, self.outside, stroke_outlines=True)
             if flat is not None:
-                out += to_drawables(flat)
+                out += to_drawables(flat, prefix="flat/")
         for band in band_polygons(pattern):
             x0 = self.x_lo + band.x[0] * self.length
             x1 = self.x_lo + band.x[-1] * self.length
             if x1 - x0 < 1e-9:
                 continue
-            span = abs(self.y_b - self.y_a) * 4 + self.length
+            # a band alive at either end of the twist goes on past it, as the end's state
+            x0 = self.s_lo if band.x[0] <= 1e-9 else x0
+            x1 = self.s_hi if band.x[-1] >= 1.0 - 1e-9 else x1
+            span = abs(self.y_b - self.y_a) * 4 + (self.s_hi - self.s_lo)
             window = shapely.Polygon([self._to_sheet(x0, self.y_a - span), self._to_sheet(x1, self.y_a - span),
                                       self._to_sheet(x1, self.y_b + span), self._to_sheet(x0, self.y_b + span)])
-            art = front if band.side == FRONT else back
-            clipped = clip_tree(art.root, window.intersection(self.strip))
+            art = self.dense_front if band.side == FRONT else self.dense_back
+            clipped = clip_tree(art, window.intersection(self.strip), max_segment=MAX_SEGMENT_PX,
+                                stroke_outlines=True)
             if clipped is None:
                 continue
-            node = densify(prefixed(clipped, f"band-{band.band}/"), MAX_SEGMENT_PX)
 
             def place(p: NDArray[np.float64], b: int = band.band) -> NDArray[np.float64]:
                 x = p @ self.ex
@@ -349,7 +369,7 @@ class _TwistPlan:
                 across = lo + (y + 1.0) / 2.0 * (hi - lo)
                 return x[:, None] * self.ex + across[:, None] * self.ey
 
-            out += to_drawables(map_points(node, place))
+            out += to_drawables(clipped, point_map=place, prefix=f"band-{band.band}/")
             if op.shading:
                 out += self._shading(band)
         return out
@@ -360,18 +380,24 @@ class _TwistPlan:
         twofold paints flat fills, so the band is cut across into `TWIST_SHADES` strips, each black at the
         opacity that darkens its colours by the shading at its middle (averaged along the band).
         """
+        from twofold.evaluate.curves import polyline_to_bezier
         from twofold.model.core import Style
         from twofold.sheet.twist import shade_factor
 
         b = band  # a twist.BandPolygon
         xs, lower, upper = b.x, b.lower, b.upper  # type: ignore[attr-defined]
         x_px = self.x_lo + xs * self.length
+        # past the twist's ends, the band as it is there
+        if xs[0] <= 1e-9:
+            x_px, lower, upper = np.r_[self.s_lo, x_px], np.r_[lower[0], lower], np.r_[upper[0], upper]
+        if xs[-1] >= 1.0 - 1e-9:
+            x_px, lower, upper = np.r_[x_px, self.s_hi], np.r_[lower, lower[-1]], np.r_[upper, upper[-1]]
         lo, hi = self.section(x_px)
-        out = []
+        out: list[Drawable] = []
         edges = np.linspace(0.0, 1.0, TWIST_SHADES + 1)
         for k in range(TWIST_SHADES):
             mid = 0.5 * (edges[k] + edges[k + 1])
-            dark = float(np.mean(1.0 - shade_factor(np.full(len(xs), mid), upper - lower)))
+            dark = float(np.mean(1.0 - shade_factor(np.full(len(x_px), mid), upper - lower)))
             if dark < 0.02:
                 continue
             y0 = lower + edges[k] * (upper - lower)
@@ -381,10 +407,14 @@ class _TwistPlan:
             lo_r, hi_r = np.concatenate([lo, lo[::-1]]), np.concatenate([hi, hi[::-1]])
             across = lo_r + (ring_y + 1.0) / 2.0 * (hi_r - lo_r)
             ring = ring_x[:, None] * self.ex + across[:, None] * self.ey
-            from twofold.evaluate.curves import polyline_to_bezier
-
-            out.append(Drawable(f"twist-shade-{b.band}-{k}", polyline_to_bezier(ring, True), True,  # type: ignore[attr-defined]
-                                Style(fill="#000000", stroke=None, stroke_width=0.0, opacity=dark), 0.0))
+            # the shading darkens the sheet only: not a notch in its outline, nor past its ends
+            shaded = shapely.Polygon(ring).buffer(0).intersection(self.inside)
+            for part in getattr(shaded, "geoms", [shaded]):
+                if part.geom_type != "Polygon" or part.area <= 1e-9:
+                    continue
+                xy = np.asarray(part.exterior.coords)[:-1]
+                out.append(Drawable(f"twist-shade-{b.band}-{k}-{len(out)}", polyline_to_bezier(xy, True), True,  # type: ignore[attr-defined]
+                                    Style(fill="#000000", stroke=None, stroke_width=0.0, opacity=dark), 0.0))
         return out
 
 

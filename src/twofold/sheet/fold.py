@@ -11,8 +11,9 @@ region of interest); the part inside turns about the line by the fold angle θ. 
 by θ about a line in the picture plane and looking at it orthographically is the affine map
 ``p ↦ p − (1 − cos θ)·d(p)·n`` (d the distance from the line, n the line's normal toward the part):
 at 180° the mirror image about the line, at 90° the piece seen edge-on (nothing drawn). Past 90° the
-piece shows its other side. Forward folds lay the turned pieces over everything (a stack turned over
-lands in reverse order), backward folds under everything: the local layering of Fig. 9c.
+piece shows its other side. Forward folds lay the turned pieces over everything, backward folds under
+everything: the local layering of Fig. 9c; a stack keeps its order while it lifts and lands in reverse
+order once it has turned past edge-on.
 
 The crease refinement (Fig. 10) replaces the straight crease P1–P2 of the turned part by a cubic
 Bézier whose control points leave P1 and P2 at ``theta_deg`` to P1–P2, ``length`` long (default
@@ -31,7 +32,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import cached_property
 
 import numpy as np
 import shapely
@@ -49,50 +49,20 @@ WARP_STEP = 1.0 / 24.0
 
 @dataclass(frozen=True, eq=False)
 class Warp:
-    """A piecewise-linear map of the picture: the mesh at ``before`` (N, 2) moved to ``after`` (N, 2)."""
+    """A piecewise-linear map of the plane: ``mesh``'s vertices moved to ``after`` (N, 2)."""
 
-    before: NDArray[np.float64]
+    mesh: SheetMesh
     after: NDArray[np.float64]
-    triangles: NDArray[np.int64]
-
-    @cached_property
-    def _mesh(self) -> SheetMesh:
-        # the point-location index of the warp's own (immutable) mesh
-        return SheetMesh(self.before, self.triangles, _boundary_loop(self.triangles))
 
     def apply(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """``points`` (P, 2) moved by the warp; points outside its mesh stay where they are."""
-        tri, bary = self._mesh.locate(points)
+        tri, bary = self.mesh.locate(points)
         out = np.array(points, dtype=np.float64)
         inside = tri >= 0
         if inside.any():
-            corners = self.after[self.triangles[tri[inside]]]  # (P, 3, 2)
+            corners = self.after[self.mesh.triangles[tri[inside]]]  # (P, 3, 2)
             out[inside] = np.einsum("pk,pkc->pc", bary[inside], corners)
         return out
-
-
-def _boundary_loop(triangles: NDArray[np.int64]) -> NDArray[np.int64]:
-    """The longest loop of edges used by one triangle only (the outline of a triangle set)."""
-    e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
-    key = np.sort(e, axis=1)
-    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    single = e[counts[inverse.ravel()] == 1]
-    nxt = {int(a): int(b) for a, b in single}
-    best: list[int] = []
-    seen: set[int] = set()
-    for start in nxt:
-        if start in seen:
-            continue
-        loop = [start]
-        seen.add(start)
-        v = nxt[start]
-        while v != start and v not in seen and v in nxt:
-            loop.append(v)
-            seen.add(v)
-            v = nxt[v]
-        if len(loop) > len(best):
-            best = loop
-    return np.array(best, dtype=np.int64)
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,7 +73,10 @@ class Piece:
     matrix: NDArray[np.float64]
     side: int = FRONT
     layer: float = 0.0
+    #: the crease refinement of the fold that turned the piece, applied where the piece lay before that
+    #: fold: screen = fold map ∘ warp ∘ ``warp_pre`` (the piece's map before the fold)
     warp: Warp | None = None
+    warp_pre: NDArray[np.float64] | None = None
 
     @property
     def edge_on(self) -> bool:
@@ -115,9 +88,13 @@ class Piece:
 
     def place(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """Sheet points (P, 2) of this piece where the screen shows them, warp included."""
-        m = self.matrix
-        out = points @ m[:2, :2].T + m[:2, 2]
-        return self.warp.apply(out) if self.warp is not None else out
+        if self.warp is None or self.warp_pre is None:
+            m = self.matrix
+            return points @ m[:2, :2].T + m[:2, 2]
+        pre = self.warp_pre
+        post = self.matrix @ np.linalg.inv(pre)
+        q = self.warp.apply(points @ pre[:2, :2].T + pre[:2, 2])
+        return q @ post[:2, :2].T + post[:2, 2]
 
 
 def _affine(geom: shapely.Geometry, m: NDArray[np.float64]) -> shapely.Geometry:
@@ -183,11 +160,14 @@ class FoldResult:
 
 def fold_pieces(pieces: list[Piece], p0: ArrayLike, p1: ArrayLike, part: ArrayLike, angle_deg: float,
                 direction: str = "forward", roi: shapely.Geometry | None = None,
-                refine: tuple[float, float | None] | None = (45.0, None), where: str = "fold") -> FoldResult:
+                refine: tuple[float, float | None] | None = (45.0, None), where: str = "fold",
+                cache: dict[object, object] | None = None) -> FoldResult:
     """Fold the part of the picture holding ``part`` over the line p0–p1 by ``angle_deg`` (0..180).
 
     The line, the part point and the region of interest are in screen coordinates of the pieces as they
     lie. ``refine``: (theta_deg, length or None) of the crease's Bézier, or None for a straight crease.
+    ``cache``: a dict the caller keeps between frames, holding the factorised refinement of each turned
+    region (its mesh and solver depend on the region and crease, not on the angle).
     Raises `SheetError` (naming ``where``) when the line misses the shape or the part is on the line.
     """
     a, b, t = (np.asarray(v, dtype=np.float64).reshape(2) for v in (p0, p1, part))
@@ -234,18 +214,23 @@ def fold_pieces(pieces: list[Piece], p0: ArrayLike, p1: ArrayLike, part: ArrayLi
         outside = s.difference(zone)
         if not outside.is_empty and outside.area > 1e-9:
             kept.append(replace(p, region=_affine(outside, inv)))
-        flaps.append(Piece(_affine(inside, inv), m @ p.matrix, (1 - p.side) if turned_side else p.side, p.layer))
+        # a piece turned again loses its earlier crease refinement; this fold's is set below
+        flaps.append(Piece(_affine(inside, inv), m @ p.matrix, (1 - p.side) if turned_side else p.side, p.layer,
+                           None, p.matrix))
     if flaps:
         layers = [p.layer for p in pieces]
         lo, hi = min(p.layer for p in flaps), max(p.layer for p in flaps)
-        # a stack turned over lands in reverse order, over (forward) or under (backward) the rest
+        # the turned stack lifts over (forward) or under (backward) the rest; once past edge-on it has
+        # turned over, and its layers land in reverse order
         if direction == "forward":
-            flaps = [replace(p, layer=max(layers) + 1.0 + (hi - p.layer)) for p in flaps]
+            flaps = [replace(p, layer=max(layers) + 1.0 + ((hi - p.layer) if turned_side else (p.layer - lo)))
+                     for p in flaps]
         else:
-            flaps = [replace(p, layer=min(layers) - 1.0 - (p.layer - lo)) for p in flaps]
+            flaps = [replace(p, layer=min(layers) - 1.0 - ((p.layer - lo) if turned_side else (hi - p.layer)))
+                     for p in flaps]
     crease = _crease(zone, line)
     if refine is not None and crease is not None and flaps and not flaps[0].edge_on:
-        warp = _crease_warp(flaps, crease, angle_deg, refine)
+        warp = _crease_warp(zone, crease, t, angle_deg, refine, cache)
         if warp is not None:
             flaps = [replace(p, warp=warp) for p in flaps]
     return FoldResult(kept + flaps, crease)
@@ -278,9 +263,16 @@ def _bezier_at(ctrl: NDArray[np.float64], s: NDArray[np.float64]) -> NDArray[np.
             + s**3 * ctrl[3])
 
 
-def _crease_warp(flaps: list[Piece], crease: tuple[NDArray[np.float64], NDArray[np.float64]], angle_deg: float,
-                 refine: tuple[float, float | None]) -> Warp | None:
-    """The ARAP warp of the turned part that bends its crease into the refinement curve."""
+def _crease_warp(zone: shapely.Geometry, crease: tuple[NDArray[np.float64], NDArray[np.float64]],
+                 part: NDArray[np.float64], angle_deg: float, refine: tuple[float, float | None],
+                 cache: dict[object, object] | None) -> Warp | None:
+    """The ARAP warp of the turned region, where it lay before the fold, that bends its crease.
+
+    The region is meshed and the solver factorised once per region and crease (kept in ``cache``); the
+    crease's vertices go onto the Bézier, which bulges out of the region (toward the part that stays),
+    the vertices farther than half the crease's length from it are held. The fold map then carries the
+    bulge to the far side of the crease, away from the turned part, and (1 − cos θ)/2 grows it.
+    """
     from twofold.sheet.arap import ArapSolver
 
     grow = (1.0 - math.cos(math.radians(angle_deg))) / 2.0
@@ -290,30 +282,42 @@ def _crease_warp(flaps: list[Piece], crease: tuple[NDArray[np.float64], NDArray[
         return None
     theta_deg, length = refine
     length = span / 2.0 if length is None else float(length)
-    region = shapely.union_all([p.screen_region() for p in flaps])
-    region = _component(region.buffer(0), (p1 + p2) / 2.0)
-    if region.is_empty:
+    key = (zone.wkb, p1.tobytes(), p2.tobytes())
+    hit = cache.get(key) if cache is not None else None
+    if hit is None:
+        mesh = triangulate(zone, span * WARP_STEP, span * WARP_STEP * 4.0)
+        u = (p2 - p1) / span
+        n = np.array([-u[1], u[0]])
+        into = n if float((part - p1) @ n) > 0 else -n  # toward the turned region
+        v = mesh.vertices
+        along = (v - p1) @ u / span
+        off = np.abs((v - p1) @ n)
+        on_crease = (off < 1e-6 * span + 1e-9) & (along > -1e-9) & (along < 1.0 + 1e-9)
+        held = off > 0.5 * span
+        handles = np.flatnonzero(on_crease | held)
+        solver = ArapSolver(v, mesh.triangles, handles) if on_crease.sum() >= 2 and held.sum() >= 1 else None
+        hit = _CreaseSolver(mesh, solver, handles, on_crease[handles], np.clip(along[handles], 0.0, 1.0), -into)
+        if cache is not None:
+            cache[key] = hit
+    assert isinstance(hit, _CreaseSolver)
+    if hit.solver is None:
         return None
-    mesh = triangulate(region, span * WARP_STEP, span * WARP_STEP * 4.0)
-    u = (p2 - p1) / span
-    n = np.array([-u[1], u[0]])
-    # the curve bulges away from the turned part as it now lies
-    centroid = np.asarray(region.centroid.coords[0])
-    bulge = -n if float((centroid - p1) @ n) > 0 else n
-    ctrl = bezier_crease(p1, p2, bulge, theta_deg, length * grow)
-    v = mesh.vertices
-    along = (v - p1) @ u / span
-    off = np.abs((v - p1) @ n)
-    on_crease = (off < 1e-6 * span + 1e-9) & (along > -1e-9) & (along < 1.0 + 1e-9)
-    held = off > 0.5 * span
-    handles = np.flatnonzero(on_crease | held)
-    if on_crease.sum() < 2 or held.sum() < 1:
-        return None
-    targets = v[handles].copy()
-    on = on_crease[handles]
-    targets[on] = _bezier_at(ctrl, np.clip(along[handles][on], 0.0, 1.0))
-    after = ArapSolver(v, mesh.triangles, handles).solve(targets)
-    return Warp(np.asarray(v), after, np.asarray(mesh.triangles))
+    ctrl = bezier_crease(p1, p2, hit.bulge, theta_deg, length * grow)
+    targets = hit.mesh.vertices[hit.handles].copy()
+    targets[hit.on_crease] = _bezier_at(ctrl, hit.along[hit.on_crease])
+    return Warp(hit.mesh, hit.solver.solve(targets))  # type: ignore[attr-defined]
+
+
+@dataclass(frozen=True, eq=False)
+class _CreaseSolver:
+    """A turned region's refinement, factorised: its mesh, the solver, which handles are on the crease."""
+
+    mesh: SheetMesh
+    solver: object
+    handles: NDArray[np.intp]
+    on_crease: NDArray[np.bool_]
+    along: NDArray[np.float64]
+    bulge: NDArray[np.float64]
 
 
 def _boundary_params(ring: shapely.LineString, p0: NDArray[np.float64], p1: NDArray[np.float64],

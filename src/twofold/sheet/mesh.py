@@ -216,7 +216,8 @@ class TriangleGrid:
         hi = np.maximum(np.maximum(a, b), c)
         self.origin = lo.min(axis=0) if m else np.zeros(2)
         extent = (hi.max(axis=0) - self.origin) if m else np.zeros(2)
-        cell = math.sqrt(2.0 * float(np.median(np.abs(det)))) if m else 1.0
+        # half a typical triangle across: most points then stop at their cell's first candidate
+        cell = 0.5 * math.sqrt(2.0 * float(np.median(np.abs(det)))) if m else 1.0
         # at most about four cells per triangle, whatever the spread of triangle sizes
         cell = max(cell, math.sqrt(float(extent[0] * extent[1]) / (4.0 * max(m, 1))), 1e-12)
         self.cell = cell
@@ -432,8 +433,10 @@ def _graded_points(
         local = 0.25 * (local[prv] + 2.0 * local + local[nxt])
     local = np.minimum(local, boundary_step)
 
-    # rows down to the largest possible inscribed circle (its area is at most the polygon's)
-    max_depth = math.sqrt(polygon.area / math.pi)
+    # rows down to the largest inscribed circle (found to within a boundary step; rows deeper than it
+    # would only be made to be dropped)
+    radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=boundary_step).length)
+    max_depth = min(math.sqrt(polygon.area / math.pi), radius + 2.0 * boundary_step)
     n_rows = 0
     finest = float(local.min())
     depth_finest = ROW_HEIGHT * finest

@@ -43,6 +43,10 @@ readme-images: $(VENV)/.installed
 	$(BIN)/twofold import svg docs/examples/svg-views/front.svg@0,0 docs/examples/svg-views/side.svg@90,0 \
 		docs/examples/svg-views/top.svg@0,-90 -o build/readme/pip.json
 	$(BIN)/twofold views build/readme/pip.json -o docs/images/pip-views.png --columns 6 --size 160
+	$(BIN)/twofold views hand --time 0.5 -o docs/images/hand-fist-views.png --columns 6 --size 160
+	$(BIN)/twofold animate orange -o docs/images/orange-peel.gif --fps 8 --size 220 --no-progress
+	$(BIN)/twofold animate ribbon -o docs/images/ribbon-twist.gif --fps 8 --size 300 --no-progress
+	$(BIN)/twofold animate bottle -o docs/images/bottle-roll.gif --fps 8 --size 200 --no-progress
 	$(BIN)/twofold render-scene house-flyby -o docs/images/house-flyby.gif --size 320 --fps 12 --no-progress
 
 lint: $(VENV)/.installed-test

@@ -146,6 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("-o", "--output", required=True, help="views.svg or views.png")
     sh.add_argument("--size", type=_positive_int, default=192, help="pixels of each view (default: 192)")
     sh.add_argument("--columns", type=_positive_int, default=4, help="views per row (default: 4)")
+    sh.add_argument("--time", type=_finite, default=0.0, help="animation time (default: 0)")
 
     ds = sub.add_parser("sheet", help="make a double-sided sheet (front and back SVG) and add operations to it")
     acts = ds.add_subparsers(dest="action", metavar="ACTION", parser_class=_Parser, required=True)
@@ -187,7 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     sf.add_argument("--length", type=_finite, default=None, help="crease curve control length (default: half the crease)")
     sf.add_argument("--no-refine", action="store_true", help="a straight crease")
     an = sub.add_parser("animate", help="render a double-sided sheet's animation as GIF, MP4 or a folder of PNGs")
-    an.add_argument("sheet", help="the sheet file (.json)")
+    an.add_argument("sheet", help="the sheet file (.json), or the name of a bundled sheet (orange, card, …)")
     an.add_argument("-o", "--output", required=True, help="out.gif, out.mp4 or DIR/")
     an.add_argument("--fps", type=_positive_int, default=None, help="frames per second (default: the sheet's)")
     an.add_argument("--size", type=_positive_int, default=512, help="pixels of the longer side (default: 512)")
@@ -221,11 +222,21 @@ def _model_path(ref: str) -> Path:
     return path
 
 
-def _is_sheet(ref: str) -> bool:
-    """Whether ``ref`` is a file holding a double-sided sheet (its "format" says so)."""
-    import json
+def _sheet_path(ref: str) -> Path:
+    """A sheet file, or the file of the bundled sheet of that name when no such file exists."""
+    from twofold.samples import SHEET_SAMPLES, sheet_sample_path
 
     path = Path(ref)
+    if not path.exists() and ref in SHEET_SAMPLES:
+        return sheet_sample_path(ref)
+    return path
+
+
+def _is_sheet(ref: str) -> bool:
+    """Whether ``ref`` is a bundled sheet's name or a file holding a double-sided sheet ("format" says so)."""
+    import json
+
+    path = _sheet_path(ref)
     if not path.is_file():
         return False
     try:
@@ -263,7 +274,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
         from twofold.sheet.document import load_sheet
         from twofold.sheet.evaluate import SheetEvaluator
 
-        frame = SheetEvaluator(load_sheet(args.model)).frame(args.time)
+        frame = SheetEvaluator(load_sheet(_sheet_path(args.model))).frame(args.time)
     else:
         model = _load(args.model)
         frame = model.pose(yaw=args.yaw, pitch=args.pitch, roll=args.roll, time=args.time)
@@ -345,7 +356,7 @@ def _cmd_views(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in (".svg", ".png"):
         raise TwofoldError(f"{out}: unknown output kind {out.suffix or '(no extension)'!r}; use .svg or .png")
     model = _load(args.model)
-    frames = [model.pose(yaw, pitch) for yaw, pitch in SHEET_VIEWS]
+    frames = [model.pose(yaw, pitch, time=args.time) for yaw, pitch in SHEET_VIEWS]
     write_contact_sheet(frames, out, columns=args.columns, cell_size=args.size, labels="view")
     print(f"wrote {out}")
     return EXIT_OK
@@ -424,7 +435,7 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     from twofold.sheet.evaluate import SheetEvaluator
 
     animation_kind(args.output)  # an unknown kind fails before any work
-    ev = SheetEvaluator(load_sheet(args.sheet))
+    ev = SheetEvaluator(load_sheet(_sheet_path(args.sheet)))
     fps = float(args.fps or ev.sheet.output.fps)
     count = max(1, round(ev.duration * fps)) + 1
     for w in ev.warnings:

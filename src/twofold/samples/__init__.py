@@ -18,7 +18,7 @@ from pathlib import Path
 
 from twofold.errors import TwofoldError
 
-__all__ = ["SAMPLES", "bundled_names", "bundled_path", "sample_path"]
+__all__ = ["SAMPLES", "SHEET_SAMPLES", "bundled_names", "bundled_path", "sample_path", "sheet_sample_path"]
 
 _SUFFIX = ".json"
 
@@ -39,6 +39,15 @@ SAMPLES: tuple[str, ...] = bundled_names()
 # a package imported from a zip file has no real paths; its files are extracted once, for the process
 _extracted = contextlib.ExitStack()
 atexit.register(_extracted.close)
+
+
+#: the names of the bundled double-sided sheets (``samples/sheets``), sorted
+SHEET_SAMPLES: tuple[str, ...] = bundled_names("sheets")
+
+
+def sheet_sample_path(name: str) -> Path:
+    """The file of the bundled double-sided sheet ``name`` (one of `SHEET_SAMPLES`); its SVGs lie beside it."""
+    return bundled_path(name, "sheets", "sheet", SHEET_SAMPLES)
 
 
 def sample_path(name: str) -> Path:

@@ -106,3 +106,25 @@ def test_the_contact_sheet_of_views_keeps_its_old_spelling(tmp_path: Path, capsy
     out = tmp_path / "views.png"
     code, _, err = run(["sheet", "head", "-o", str(out), "--size", "48"], capsys)
     assert code == 0 and out.exists() and "twofold views" in err
+
+
+def test_corners_off_the_silhouette_are_snapped_with_a_warning(card: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["sheet", "roll", str(card), "--corners", "-30,-30", "230,-30", "-30,150", "230,150"], capsys)
+    assert code == 0
+    assert "corner a" in err and "moved onto it" in err
+
+
+def test_a_degenerate_region_of_interest_is_refused(card: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    before = card.read_text()
+    code, _, err = run(["sheet", "roll", str(card), "--corners", "0,0", "200,0", "0,120", "200,120",
+                        "--roi", "0,0", "100,0", "200,0"], capsys)
+    assert code == 1 and "region of interest" in err and "Traceback" not in err
+    assert card.read_text() == before
+
+
+def test_a_self_crossing_outline_is_read_with_a_warning(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bow = tmp_path / "bow.svg"
+    bow.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">'
+                   '<path id="bow" d="M 0 0 L 100 100 L 100 0 L 0 100 Z" fill="#336699"/></svg>')
+    code, _, err = run(["sheet", "new", str(bow), str(bow), "-o", str(tmp_path / "bow.json")], capsys)
+    assert code == 0 and "bow" in err and "warning" in err

@@ -28,14 +28,28 @@ def bernstein(per_segment: int) -> NDArray[np.float64]:
     return np.concatenate([u**3, 3 * u**2 * t, 3 * u * t**2, t**3], axis=1)
 
 
-def flatten_bezier(bezier: NDArray[np.float64], closed: bool, per_segment: int = SAMPLES_PER_SEGMENT) -> NDArray:
-    """Points along a Bézier control polygon (Drawable layout): (S·per_segment + 1, 2), ends included."""
-    pts = np.concatenate([bezier, bezier[:1]]) if closed else bezier
+def sample_cubics(bezier: NDArray[np.float64], closed: bool, steps: NDArray[np.intp] | int) -> NDArray[np.float64]:
+    """Points along a Bézier control polygon (Drawable layout), ``steps`` per segment (one count, or one
+    per segment): (Σ steps + 1, 2), each segment sampled at t = 0, 1/n, …, (n − 1)/n, then the last end.
+    """
+    pts = np.concatenate([bezier, bezier[:1]]) if closed else np.asarray(bezier)
     segs = (len(pts) - 1) // 3
     # each segment's four control points, overlapping at the shared ends
-    idx = 3 * np.arange(segs)[:, None] + np.arange(4)
-    curve = bernstein(per_segment) @ pts[idx]  # (segments, per_segment, 2)
-    return np.concatenate([curve.reshape(-1, 2), pts[-1:]])
+    ctrl = pts[3 * np.arange(segs)[:, None] + np.arange(4)]  # (S, 4, 2)
+    n_steps = np.broadcast_to(np.asarray(steps, dtype=np.intp), (segs,))
+    starts = np.concatenate([[0], np.cumsum(n_steps)[:-1]]).astype(np.intp)
+    out = np.empty((int(n_steps.sum()) + 1, 2))
+    for n in np.unique(n_steps):
+        sel = n_steps == n
+        # every segment with n steps at once
+        out[starts[sel][:, None] + np.arange(n)] = bernstein(int(n)) @ ctrl[sel]
+    out[-1] = pts[-1]
+    return out
+
+
+def flatten_bezier(bezier: NDArray[np.float64], closed: bool, per_segment: int = SAMPLES_PER_SEGMENT) -> NDArray:
+    """Points along a Bézier control polygon (Drawable layout): (S·per_segment + 1, 2), ends included."""
+    return sample_cubics(bezier, closed, per_segment)
 
 
 def resample_curve(points: NDArray[np.float64], curve: str, closed: bool, count: int,

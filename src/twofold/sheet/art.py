@@ -15,7 +15,7 @@ What is decided here:
 - Cubics are flattened to polylines at ``tolerance`` pixels: each cubic gets the fewest equal parameter
   steps n for which the chord polygon stays within the tolerance, n = ⌈√(0.75·M / tolerance)⌉ with M
   the largest second difference of its control points (|B″| ≤ 6M, chord error ≤ |B″|/(8n²)). The samples
-  are the Bernstein samples of `twofold.io.resample.bernstein`.
+  are sampled by the one rule every flattener uses, `twofold.io.resample.sample_cubics`.
 - A shape's filled area (`ArtShape.region`) follows its SVG ``fill-rule``, also for outlines that cross
   themselves: the rings are noded, and each face is kept when its winding number is non-zero (nonzero)
   or odd (evenodd). A ring that crosses itself is therefore filled as a browser fills it, not "repaired";
@@ -55,7 +55,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from twofold.errors import FileFormatError, SheetError
 from twofold.io.files import read_input
-from twofold.io.resample import bernstein
+from twofold.io.resample import sample_cubics
 
 # The importer's readers are private there; they are used, not copied, so that an SVG is read one way.
 from twofold.io.svg_import import (
@@ -283,22 +283,16 @@ def flatten_cubics(points: ArrayLike, closed: bool, tolerance: float) -> NDArray
     Consecutive repeated points are dropped.
     """
     pts = np.asarray(points, dtype=np.float64)
-    if closed:
-        pts = np.concatenate([pts, pts[:1]])
-    segs = (len(pts) - 1) // 3
+    ring = np.concatenate([pts, pts[:1]]) if closed else pts
+    segs = (len(ring) - 1) // 3
     if segs <= 0:
-        return pts[:1].copy()
-    ctrl = pts[3 * np.arange(segs)[:, None] + np.arange(4)]  # (S, 4, 2)
+        return ring[:1].copy()
+    ctrl = ring[3 * np.arange(segs)[:, None] + np.arange(4)]  # (S, 4, 2)
     second = np.maximum(np.linalg.norm(ctrl[:, 0] - 2 * ctrl[:, 1] + ctrl[:, 2], axis=1),
                         np.linalg.norm(ctrl[:, 1] - 2 * ctrl[:, 2] + ctrl[:, 3], axis=1))
+    # the chord of a cubic sampled in n equal steps is within 0.75·M/n² of it (M its largest second difference)
     steps = np.clip(np.ceil(np.sqrt(0.75 * second / tolerance)), 1, MAX_STEPS_PER_CUBIC).astype(np.intp)
-    starts = np.concatenate([[0], np.cumsum(steps)[:-1]])
-    out = np.empty((int(steps.sum()) + 1, 2))
-    for n in np.unique(steps):
-        sel = steps == n
-        # Bernstein samples at t = 0, 1/n, …, (n−1)/n of every cubic with n steps at once
-        out[starts[sel][:, None] + np.arange(n)] = bernstein(int(n)) @ ctrl[sel]
-    out[-1] = pts[-1]
+    out = sample_cubics(pts, closed, steps)
     keep = np.ones(len(out), dtype=bool)
     keep[1:] = np.any(out[1:] != out[:-1], axis=1)
     out = out[keep]

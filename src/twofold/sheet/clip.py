@@ -411,20 +411,18 @@ def _clip_with_stroke_outlines(shapes: Sequence[ArtShape], fills: list[int], lin
     if max_segment is not None:
         regions = shapely.segmentize(regions, max_segment)
         bands = shapely.segmentize(bands, max_segment)
-    fill_of = dict(zip(fills, regions, strict=True))
-    band_of = dict(zip(lines, bands, strict=True))
+    fill_of = dict(zip(fills, zip(regions, _rings_per_geometry(regions), strict=True), strict=True))
+    band_of = dict(zip(lines, zip(bands, _rings_per_geometry(bands), strict=True), strict=True))
     out: list[ArtItem | None] = []
     for i, shape in enumerate(shapes):
         parts: list[ArtItem] = []
-        g = fill_of.get(i)
-        if g is not None and not g.is_empty:
-            rings = _rings_per_geometry(np.array([g], dtype=object))[0]
+        if i in fill_of:
+            g, rings = fill_of[i]
             if rings:
                 parts.append(ArtShape(shape.id, tuple(rings), replace(shape.style, stroke=None), "evenodd", (),
                                       False, _region=g))
-        b = band_of.get(i)
-        if b is not None and not b.is_empty:
-            rings = _rings_per_geometry(np.array([b], dtype=object))[0]
+        if i in band_of:
+            b, rings = band_of[i]
             if rings:
                 style = replace(shape.style, fill=shape.style.stroke, stroke=None)
                 parts.append(ArtShape(f"{shape.id}-stroke" if parts else shape.id, tuple(rings), style, "evenodd",
@@ -433,8 +431,14 @@ def _clip_with_stroke_outlines(shapes: Sequence[ArtShape], fills: list[int], lin
     return out
 
 
+def stroke_half_width(node: ArtNode) -> float:
+    """Half the widest stroke below ``node`` (0 without strokes)."""
+    return 0.5 * max((sh.style.stroke_width for sh in node.shapes() if sh.stroked), default=0.0)
+
+
 def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
-              max_segment: float | None = None, stroke_outlines: bool = False) -> ArtNode | None:
+              max_segment: float | None = None, stroke_outlines: bool = False,
+              stroke_pad: float | None = None) -> ArtNode | None:
     """The art below ``node`` inside ``window`` (a shapely Polygon), groups kept; None if nothing is left.
 
     Depth first: a subtree whose box lies inside the window is kept as it is, one whose box lies outside
@@ -442,12 +446,13 @@ def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
     shapely call). Clipped shapes are filled even–odd and stroked along their clipped outlines only.
     ``max_segment`` splits the clipped shapes' longer segments (the cut edges). ``stats`` counts.
     ``stroke_outlines``: strokes that cross the window's edge become clipped filled areas (see
-    `_clip_shapes`), and a box counts as inside only with half the widest stroke's width to spare.
+    `_clip_shapes`), and a box counts as inside only with half the widest stroke's width to spare
+    (``stroke_pad``: that half width, when the caller knows it; else found here).
     """
     st = stats if stats is not None else ClipStats()
     pad = 0.0
     if stroke_outlines:
-        pad = 0.5 * max((sh.style.stroke_width for sh in node.shapes() if sh.stroked), default=0.0)
+        pad = stroke_pad if stroke_pad is not None else stroke_half_width(node)
     if pad > 0.0:
         inner, outer = _box_side(window.buffer(-pad, join_style="mitre")), _box_side(window.buffer(pad))
 

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from twofold.errors import SheetError
 from twofold.frame import Drawable, Frame
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
-from twofold.sheet.clip import RollingArt, clip_tree, densify, to_drawables
+from twofold.sheet.clip import RollingArt, clip_tree, densify, stroke_half_width, to_drawables
 from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
@@ -87,6 +87,7 @@ class SheetEvaluator:
         # computed state of folds, kept between frames: factorised crease refinements, split art
         self._crease_cache: dict[object, object] = {}
         self._dense_art: dict[int, ArtNode] = {}
+        self._pad = max(stroke_half_width(self.front.root), stroke_half_width(self.back.root))
         for i, op in enumerate(self.ops):
             where = f"operations/{i} ({type(op).__name__.lower()}{' ' + repr(op.id) if op.id else ''})"
             if isinstance(op, Roll):
@@ -257,10 +258,11 @@ class SheetEvaluator:
             # strokes that cross a piece's edge are painted as clipped areas, so that none reaches past it
             if p.warp is None:
                 clipped = clip_tree((self.front if p.side == FRONT else self.back).root, p.region,
-                                    stroke_outlines=True)
+                                    stroke_outlines=True, stroke_pad=self._pad)
             else:
                 # a bent piece: long segments split (once per side) so that they follow the bend
-                clipped = clip_tree(self._dense(p.side), p.region, max_segment=MAX_SEGMENT_PX, stroke_outlines=True)
+                clipped = clip_tree(self._dense(p.side), p.region, max_segment=MAX_SEGMENT_PX, stroke_outlines=True,
+                                    stroke_pad=self._pad)
             if clipped is None:
                 continue
             prefix = f"piece-{k}/{'front' if p.side == FRONT else 'back'}/"
@@ -283,6 +285,7 @@ class _TwistPlan:
         # the twist's map is curved: long segments are split once here, not every frame
         self.dense_front: ArtNode = densify(front.root, MAX_SEGMENT_PX)
         self.dense_back: ArtNode = densify(back.root, MAX_SEGMENT_PX)
+        self.pad = max(stroke_half_width(front.root), stroke_half_width(back.root))
         (a0, a1), (b0, b1) = op.lines
         axis = (a1 - a0) + (b1 - b0)
         if float(np.hypot(*axis)) < 1e-9:
@@ -355,7 +358,7 @@ class _TwistPlan:
                                       self._to_sheet(x1, self.y_b + span), self._to_sheet(x0, self.y_b + span)])
             art = self.dense_front if band.side == FRONT else self.dense_back
             clipped = clip_tree(art, window.intersection(self.strip), max_segment=MAX_SEGMENT_PX,
-                                stroke_outlines=True)
+                                stroke_outlines=True, stroke_pad=self.pad)
             if clipped is None:
                 continue
 

@@ -187,6 +187,11 @@ def build_parser() -> argparse.ArgumentParser:
     sf.add_argument("--theta", type=_finite, default=45.0, help="crease curve angle in degrees (default: 45)")
     sf.add_argument("--length", type=_finite, default=None, help="crease curve control length (default: half the crease)")
     sf.add_argument("--no-refine", action="store_true", help="a straight crease")
+    ed = sub.add_parser("edit", help="serve the model to the browser editor (a local server with a session token)")
+    ed.add_argument("model", help="the model file (.json); a new one if it does not exist")
+    ed.add_argument("--host", default="127.0.0.1", help="address to listen on (default: 127.0.0.1, this machine only)")
+    ed.add_argument("--port", type=int, default=0, help="port (default: a free one)")
+    ed.add_argument("--no-browser", action="store_true", help="print the URL but don't open a browser")
     an = sub.add_parser("animate", help="render a double-sided sheet's animation as GIF, MP4 or a folder of PNGs")
     an.add_argument("sheet", help="the sheet file (.json), or the name of a bundled sheet (orange, card, …)")
     an.add_argument("-o", "--output", required=True, help="out.gif, out.mp4 or DIR/")
@@ -427,6 +432,18 @@ def _cmd_sheet(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_edit(args: argparse.Namespace) -> int:
+    from twofold.editor.server import run_editor
+
+    path = Path(args.model)
+    if path.suffix.lower() != ".json":
+        raise TwofoldError(f"{path}: a model file ends in .json")
+    if not path.resolve().parent.is_dir():
+        raise TwofoldError(f"{path}: the folder {path.resolve().parent} does not exist")
+    run_editor(path, host=args.host, port=args.port, open_browser=not args.no_browser)
+    return EXIT_OK
+
+
 def _cmd_animate(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -508,7 +525,7 @@ def _cmd_import(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "views": _cmd_views,
-            "sheet": _cmd_sheet, "animate": _cmd_animate, "render-scene": _cmd_render_scene,
+            "sheet": _cmd_sheet, "animate": _cmd_animate, "edit": _cmd_edit, "render-scene": _cmd_render_scene,
             "info": _cmd_info,
             "validate": _cmd_validate, "import": _cmd_import}
 

@@ -21,7 +21,8 @@ DRAWN_KEEP_FACTOR = 1.1
 def signed_area(points: NDArray[np.float64]) -> float:
     """Shoelace area of the control polygon (y down: positive is clockwise on screen)."""
     x, y = points[:, 0], points[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    # the closing edge apart from the rest: this runs thousands of times when a model compiles
+    return 0.5 * float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0])
 
 
 def normalised(points: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -52,9 +53,8 @@ def best_order(reference: NDArray[np.float64], points: NDArray[np.float64], clos
     ref = normalised(reference)
     q = normalised(points)
     if closed:
-        flip = (signed_area(reference) > 0) != (signed_area(points) > 0)
-        if abs(signed_area(points)) < 1e-12 or abs(signed_area(reference)) < 1e-12:
-            flip = False
+        a_ref, a_pts = signed_area(reference), signed_area(points)
+        flip = (a_ref > 0) != (a_pts > 0) and abs(a_pts) >= 1e-12 and abs(a_ref) >= 1e-12
         candidates = _closed_orders(n, step, reverse=flip)
     else:
         candidates = np.stack([identity, identity[::-1]])

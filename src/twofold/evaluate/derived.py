@@ -16,6 +16,7 @@ the reference keeps the blend towards the pole from turning the shape.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Literal
 
@@ -74,8 +75,23 @@ def _add(keys: list[EffectiveKey], seen: set[tuple[float, float, float]], key: E
         keys.append(key)
 
 
+#: effective keys of strokes already seen, by the stroke object: strokes are immutable, and an edit makes
+#: new strokes only for what it changes, so a model recompiled after an edit redoes only those
+_SEEN: dict[int, tuple[weakref.ref[Stroke], float, list[EffectiveKey]]] = {}
+
+
 def effective_keys(stroke: Stroke, pole_step_deg: float = POLE_COPY_STEP_DEG) -> list[EffectiveKey]:
     """Every key of ``stroke`` used for blending: drawn, then derived, all in one correspondence."""
+    hit = _SEEN.get(id(stroke))
+    if hit is not None and hit[0]() is stroke and hit[1] == pole_step_deg:
+        return list(hit[2])
+    keys = _effective_keys(stroke, pole_step_deg)
+    _SEEN[id(stroke)] = (weakref.ref(stroke), pole_step_deg, keys)
+    weakref.finalize(stroke, _SEEN.pop, id(stroke), None)
+    return list(keys)
+
+
+def _effective_keys(stroke: Stroke, pole_step_deg: float) -> list[EffectiveKey]:
     keys: list[EffectiveKey] = []
     seen: set[tuple[float, float, float]] = set()
     for i, drawn in enumerate(stroke.keys):

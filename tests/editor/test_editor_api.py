@@ -418,13 +418,13 @@ def test_errors_are_json_with_a_status_and_never_a_traceback(client: TestClient,
     assert r.json()["problems"] == []
 
 
-def test_the_placeholder_page_says_the_editor_is_not_written_yet(client: TestClient) -> None:
+def test_the_page_loads_its_modules_and_allows_no_inline_script(client: TestClient) -> None:
     r = client.get("/")
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
-    assert "not written yet" in r.text
+    assert '<script type="module" src="/static/app.js">' in r.text
     csp = r.headers["content-security-policy"]
-    # the page's one inline module is allowed by its hash, nothing else inline is
-    assert "'sha256-" in csp and "'unsafe-inline'" not in csp.split("script-src")[1].split(";")[0]
+    # no inline script at all: script-src is 'self' alone
+    assert csp.split("script-src")[1].split(";")[0].strip() == "'self'"
 
 
 # --- the real server ------------------------------------------------------------------------------------

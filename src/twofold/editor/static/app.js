@@ -1,0 +1,413 @@
+// The editor page. It holds no geometry: the server poses the model (POST /api/pose gives the SVG), tells
+// where a stroke's handles are in the current view (/api/control_points), and takes edits as operations
+// against a revision (/api/ops). The page only draws what it is given and the handle being dragged.
+
+import * as api from "./api.js";
+import {ApiError} from "./api.js";
+import {ViewGrid} from "./viewgrid.js";
+
+const SVG_NS = "http://www.w3.org/2000/svg";
+const $ = (id) => document.getElementById(id);
+
+// the token came in the address bar; the server answered with a cookie, so keep it out of the history
+if (new URLSearchParams(location.search).has("token")) history.replaceState(null, "", location.pathname);
+
+const state = {
+  model: null,          // the last GET /api/model answer
+  revision: -1,         // the revision this tab's picture and edits are at
+  view: {yaw: 0, pitch: 0, time: 0},
+  selected: null,       // the selected stroke's id
+  handles: null,        // the /api/control_points answer for the selected stroke at the current view
+  dragging: null,       // a handle drag in progress (kept local until release)
+  // names this tab to the server, which keeps its last frame so depth order is steady while browsing
+  tab: Math.random().toString(36).slice(2, 10),
+};
+
+/**
+ * A task that runs at most once at a time; asked again while it runs, it runs once more afterwards, with
+ * the state as it is then. So a fast drag never queues requests, and the last view always gets shown.
+ */
+function latest(task) {
+  let running = false, again = false;
+  const run = async () => {
+    if (running) { again = true; return; }
+    running = true;
+    try { await task(); } catch (e) { report(e); } finally {
+      running = false;
+      if (again) { again = false; run(); }
+    }
+  };
+  return run;
+}
+
+// -- messages --
+
+function say(text, kind = "info") {
+  const m = $("message");
+  m.textContent = text;
+  m.className = kind;
+  m.hidden = !text;
+}
+
+function report(e) {
+  if (!(e instanceof ApiError)) { console.error(e); say(String(e), "error"); return; }
+  const problems = (e.body.problems ?? []).map(([p, m]) => `${p || "/"}: ${m}`).join("\n");
+  say(e.message + (problems ? `\n${problems}` : ""), "error");
+}
+
+function renderStatus() {
+  const m = state.model;
+  const s = $("status");
+  s.replaceChildren();
+  if (!m) return;
+  const part = (text, cls) => {
+    const span = document.createElement("span");
+    span.textContent = text;
+    if (cls) span.className = cls;
+    if (s.childNodes.length) s.append(" · ");
+    s.append(span);
+  };
+  part(`revision ${m.revision}`);
+  if (m.state === "invalid") part("the file failed to load; it is not changed", "bad");
+  else if (m.save_error) part(`save failed: ${m.save_error}`, "bad");
+  else if (m.state === "new" && m.saved_revision === null && !m.dirty) part("new model: no file yet");
+  else if (m.dirty) part("unsaved", "unsaved");
+  else part("saved");
+  const problems = m.problems?.length ?? 0;
+  part(`${problems} problem${problems === 1 ? "" : "s"}`, problems ? "bad" : "");
+  const warnings = m.warnings ?? [];
+  if (warnings.length) {
+    part(`${warnings.length} warning${warnings.length === 1 ? "" : "s"}`, "unsaved");
+    s.lastChild.title = warnings.join("\n");
+  }
+  $("undo").disabled = !(m.undo?.length);
+  $("redo").disabled = !(m.redo?.length);
+  $("undo").title = m.undo?.length ? `Undo ${m.undo[0] ?? "the last change"} (Ctrl+Z)` : "Nothing to undo";
+  $("redo").title = m.redo?.length ? `Redo ${m.redo[0] ?? "the change"} (Ctrl+Shift+Z)` : "Nothing to redo";
+}
+
+// -- the document --
+
+const strokes = () => state.model?.document?.strokes ?? [];
+const strokeIndex = (id) => strokes().findIndex((s) => s.id === id);
+const editable = () => state.model?.state !== "invalid";
+
+const loadModel = latest(async () => {
+  const m = await api.getModel();
+  state.model = m;
+  state.revision = m.revision;
+  $("file").textContent = m.file ?? "?";
+  document.title = `${m.file} · twofold edit`;
+  const problems = $("problems");
+  if (m.state === "invalid") {
+    // shown with its errors, not replaced: the server will not write over it either
+    problems.hidden = false;
+    problems.textContent = `${m.error}\n` + m.problems.map(([p, msg]) => `${p || "/"}: ${msg}`).join("\n");
+    $("canvas").replaceChildren();
+  } else {
+    problems.hidden = true;
+  }
+  if (state.selected !== null && strokeIndex(state.selected) < 0) state.selected = null;
+  renderStrokes();
+  renderStatus();
+  if (m.state !== "invalid") {
+    showPose();
+    refreshSelection();
+  }
+});
+
+function renderStrokes() {
+  const list = $("strokes");
+  list.replaceChildren();
+  for (const [i, s] of strokes().entries()) {
+    const li = document.createElement("li");
+    li.dataset.stroke = s.id;
+    const visible = s.visible !== false;
+    li.classList.toggle("selected", s.id === state.selected);
+    li.classList.toggle("hidden", !visible);
+    const box = document.createElement("input");
+    box.type = "checkbox";
+    box.checked = visible;
+    box.title = visible ? "shown: click to hide" : "hidden: click to show";
+    box.setAttribute("aria-label", `show ${s.name ?? s.id}`);
+    box.addEventListener("click", (e) => e.stopPropagation());
+    box.addEventListener("change", () => edit(box.checked ? "show stroke" : "hide stroke",
+      [{op: "add", path: `/strokes/${i}/visible`, value: box.checked}]));
+    const name = document.createElement("span");
+    name.className = "name";
+    name.textContent = s.name ?? s.id;
+    li.append(box, name);
+    if (s.mirror_of) {
+      const tag = document.createElement("span");
+      tag.className = "tag";
+      tag.textContent = `mirror of ${s.mirror_of}`;
+      li.append(tag);
+    }
+    li.addEventListener("click", () => select(s.id));
+    list.append(li);
+  }
+}
+
+// -- the canvas --
+
+const showPose = latest(async () => {
+  if (!editable()) return;
+  const view = {...state.view};
+  const res = await api.pose({...view, tab: state.tab});
+  // parsed as SVG, not set as HTML: the picture is inert markup
+  const svg = new DOMParser().parseFromString(res.svg, "image/svg+xml").documentElement;
+  if (svg.nodeName !== "svg") throw new Error("the server's picture is not SVG");
+  const picture = document.importNode(svg, true);
+  picture.id = "picture";
+  picture.removeAttribute("width");
+  picture.removeAttribute("height");
+  picture.dataset.yaw = view.yaw;
+  picture.dataset.pitch = view.pitch;
+  picture.dataset.revision = res.revision;
+  picture.addEventListener("click", (e) => {
+    const path = e.target.closest?.("[data-stroke]");
+    select(path ? path.getAttribute("data-stroke") : null);
+  });
+  const handles = $("handles") ?? makeHandleLayer();
+  handles.setAttribute("viewBox", picture.getAttribute("viewBox") ?? `0 0 ${res.width} ${res.height}`);
+  $("canvas").replaceChildren(picture, handles);
+  markSelected();
+  if (res.revision !== state.revision) loadModel();
+});
+
+function makeHandleLayer() {
+  const layer = document.createElementNS(SVG_NS, "svg");
+  layer.id = "handles";
+  layer.addEventListener("pointerdown", startDrag);
+  layer.addEventListener("pointermove", moveDrag);
+  layer.addEventListener("pointerup", endDrag);
+  layer.addEventListener("pointercancel", () => { state.dragging = null; drawHandles(); });
+  return layer;
+}
+
+function markSelected() {
+  for (const p of document.querySelectorAll("#picture [data-stroke]")) {
+    p.classList.toggle("selected", p.getAttribute("data-stroke") === state.selected);
+  }
+}
+
+// -- selection: its key views on the grid, its handles on the canvas --
+
+function select(id) {
+  if (id === state.selected) return;
+  state.selected = id;
+  state.handles = null;
+  for (const li of $("strokes").children) li.classList.toggle("selected", li.dataset.stroke === id);
+  markSelected();
+  drawHandles();
+  refreshSelection();
+}
+
+function refreshSelection() {
+  refreshKeys();
+  refreshHandles();
+}
+
+const refreshKeys = latest(async () => {
+  const id = state.selected;
+  if (id === null || !editable()) { grid.setKeys([]); return; }
+  const res = await api.keys(id);
+  if (state.selected === id) grid.setKeys(res.keys);
+});
+
+const refreshHandles = latest(async () => {
+  const id = state.selected;
+  if (id === null || !editable()) { state.handles = null; drawHandles(); return; }
+  const view = {...state.view};
+  const res = await api.controlPoints(id, view);
+  // a drag in progress keeps its own points until it is sent
+  if (state.selected !== id || state.dragging) return;
+  state.handles = {...res, view};
+  drawHandles();
+});
+
+function describeSelection() {
+  const info = $("selection-info");
+  const h = state.handles;
+  const s = strokes()[strokeIndex(state.selected)];
+  if (!s) { info.textContent = "None. Click a stroke in the list or on the canvas."; return; }
+  const name = s.name ?? s.id;
+  if (!h) { info.textContent = `${name}`; return; }
+  let where;
+  if (h.mirror_of) where = `a mirror of “${h.mirror_of}”: select that stroke to edit it.`;
+  else if (h.key_index !== null) where = `drawn key ${h.key_index} is at this view: dragging a handle changes it.`;
+  else where = "no key at this view: dragging a handle adds one here, starting from the shape shown.";
+  info.textContent = `${name} (${h.curve}, ${h.points.length} points): ${where}`;
+}
+
+function drawHandles() {
+  describeSelection();
+  const layer = $("handles");
+  if (!layer) return;
+  layer.replaceChildren();
+  const h = state.handles;
+  // handles belong to the view they were fetched for; a mirror partner is edited through its source
+  if (!h || h.stroke !== state.selected || h.mirror_of) return;
+  const [ox, oy] = h.canvas_offset;
+  const points = (state.dragging?.points ?? h.points).map(([x, y]) => [x + ox, y + oy]);
+  // the control polygon: what the drag changes, drawn here because the curve itself is the server's to draw
+  const poly = document.createElementNS(SVG_NS, h.closed ? "polygon" : "polyline");
+  poly.setAttribute("class", "polygon");
+  poly.setAttribute("points", points.map((p) => p.join(",")).join(" "));
+  layer.append(poly);
+  for (const [i, [x, y]] of points.entries()) {
+    const c = document.createElementNS(SVG_NS, "circle");
+    c.setAttribute("class", "handle" + (state.dragging?.index === i ? " active" : ""));
+    c.setAttribute("cx", x);
+    c.setAttribute("cy", y);
+    c.setAttribute("r", 5);
+    c.dataset.index = i;
+    layer.append(c);
+  }
+}
+
+// -- dragging handles: local while the pointer moves, one deform when it is released --
+
+function canvasPoint(e) {
+  const layer = $("handles");
+  return new DOMPoint(e.clientX, e.clientY).matrixTransform(layer.getScreenCTM().inverse());
+}
+
+function startDrag(e) {
+  const index = e.target.dataset?.index;
+  if (index === undefined || !state.handles || e.button !== 0) return;
+  e.preventDefault();
+  $("handles").setPointerCapture(e.pointerId);
+  const p = canvasPoint(e);
+  state.dragging = {index: +index, whole: e.shiftKey, start: [p.x, p.y], delta: [0, 0],
+                    points: state.handles.points.map((q) => [...q])};
+  drawHandles();
+}
+
+function moveDrag(e) {
+  const d = state.dragging;
+  if (!d) return;
+  const p = canvasPoint(e);
+  d.delta = [p.x - d.start[0], p.y - d.start[1]];
+  d.points = state.handles.points.map(([x, y], i) =>
+    (d.whole || i === d.index ? [x + d.delta[0], y + d.delta[1]] : [x, y]));
+  drawHandles();
+}
+
+async function endDrag() {
+  const d = state.dragging;
+  const h = state.handles;
+  if (!d || !h) return;
+  state.dragging = null;
+  if (Math.hypot(...d.delta) < 0.5) { drawHandles(); return; }
+  const indices = d.whole ? h.points.map((_, i) => i) : [d.index];
+  // the deform tool of the server: in a view with no key it adds one from the shape shown (redraw in a view)
+  const ok = await edit(d.whole ? "move stroke" : "move point", [{
+    op: "deform", yaw: h.view.yaw, pitch: h.view.pitch, time: h.view.time,
+    points: {[h.stroke]: indices}, translate: d.delta.map((v) => Math.round(v * 100) / 100),
+  }]);
+  if (!ok) drawHandles();
+}
+
+// -- changes: operations, undo and redo, always against this tab's revision --
+
+async function change(request) {
+  if (!editable()) { say("The file failed to load: fix it first (see the problems above).", "error"); return false; }
+  try {
+    const res = await request(state.revision);
+    state.revision = res.revision;
+    say("");
+    await loadModel();
+    return true;
+  } catch (e) {
+    if (e instanceof ApiError && e.status === 409 && e.body.revision !== undefined &&
+        e.body.revision !== state.revision) {
+      // another tab changed the document first: the server never merges, so show what is there now
+      say(`Another tab changed this document (now revision ${e.body.revision}), so this edit was not ` +
+          "applied. The current version is shown: make the edit again if you still want it.", "error");
+      await loadModel();
+    } else if (e instanceof ApiError && e.status === 409) {
+      // refused for the document's state (a stale revision seen late, nothing to undo): say why, and show
+      // the document as it is now
+      say(`Not applied: ${e.message}. The current version is shown.`, "error");
+      await loadModel();
+    } else {
+      report(e);
+    }
+    return false;
+  }
+}
+
+const edit = (label, list) => change((rev) => api.ops(rev, label, list));
+const undo = () => change((rev) => api.undo(rev));
+const redo = () => change((rev) => api.redo(rev));
+
+// -- the view --
+
+function setView(view) {
+  state.view = {...state.view, yaw: view.yaw, pitch: view.pitch};
+  grid.setView(state.view);
+  $("view-out").textContent = `yaw ${state.view.yaw}°, pitch ${state.view.pitch}°`;
+  showPose();
+  refreshHandles();
+}
+
+const grid = new ViewGrid($("viewgrid"), (view) => setView(view));
+$("viewgrid").insertBefore(grid.svg, $("viewgrid").querySelector(".legend"));
+
+$("step").addEventListener("change", () => {
+  const [yawStep, pitchStep] = $("step").value.split("x").map(Number);
+  grid.setStep(yawStep, pitchStep);
+});
+
+// -- buttons and keys --
+
+$("undo").addEventListener("click", undo);
+$("redo").addEventListener("click", redo);
+
+document.addEventListener("keydown", (e) => {
+  const tag = e.target?.tagName;
+  if (tag === "INPUT" || tag === "SELECT" || tag === "TEXTAREA") return;
+  const ctrl = e.ctrlKey || e.metaKey;
+  const key = e.key.toLowerCase();
+  if (ctrl && key === "z") { e.preventDefault(); (e.shiftKey ? redo : undo)(); }
+  else if (ctrl && key === "y") { e.preventDefault(); redo(); }
+  else if (ctrl && key === "s") {
+    e.preventDefault();
+    api.save().then(() => loadModel(), report);
+  } else if (!ctrl && e.key === "Escape") select(null);
+  else if (!ctrl && e.key.startsWith("Arrow")) {
+    e.preventDefault();
+    const [dx, dy] = {ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1]}[e.key];
+    setView(grid.step(dx, dy));
+  }
+});
+
+// -- the WebSocket: every tab is told of every new revision --
+
+function connect() {
+  const ws = new WebSocket(`ws://${location.host}/ws`);
+  ws.addEventListener("message", (e) => {
+    let event;
+    try { event = JSON.parse(e.data); } catch { return; }
+    if (event.type === "revision" && event.revision !== state.revision) loadModel();
+    else if (event.type === "saved" && state.model) {
+      state.model.saved_revision = event.revision;
+      state.model.dirty = event.revision !== state.model.revision;
+      state.model.save_error = null;
+      renderStatus();
+    } else if (event.type === "save-failed" && state.model) {
+      state.model.save_error = event.error;
+      renderStatus();
+    }
+  });
+  ws.addEventListener("close", () => {
+    // a new server has a new port and token, so reconnecting here could not work
+    say("The connection to the editor's server is lost (was it stopped?). Edits made since the last " +
+        "“saved” are on disk if the server shut down normally; start `twofold edit` again and open its new URL.",
+        "error");
+  });
+}
+
+connect();
+loadModel();

@@ -19,6 +19,8 @@ const state = {
   selected: null,       // the selected stroke's id
   handles: null,        // the /api/control_points answer for the selected stroke at the current view
   dragging: null,       // a handle drag in progress (kept local until release)
+  drawing: null,        // a new stroke being drawn: {points: [[x, y] in canvas pixels], sharp: [bool]}
+  frame: null,          // the last pose's canvas size {width, height}: the model origin is at its centre
   // names this tab to the server, which keeps its last frame so depth order is steady while browsing
   tab: Math.random().toString(36).slice(2, 10),
 };
@@ -49,10 +51,10 @@ function say(text, kind = "info") {
   m.hidden = !text;
 }
 
-function report(e) {
-  if (!(e instanceof ApiError)) { console.error(e); say(String(e), "error"); return; }
+function report(e, prefix = "") {
+  if (!(e instanceof ApiError)) { console.error(e); say(prefix + String(e), "error"); return; }
   const problems = (e.body.problems ?? []).map(([p, m]) => `${p || "/"}: ${m}`).join("\n");
-  say(e.message + (problems ? `\n${problems}` : ""), "error");
+  say(prefix + e.message + (problems ? `\n${problems}` : ""), "error");
 }
 
 function renderStatus() {
@@ -144,6 +146,15 @@ function renderStrokes() {
       li.append(tag);
     }
     li.addEventListener("click", () => select(s.id));
+    name.title = "double-click to rename";
+    name.addEventListener("dblclick", (e) => {
+      e.preventDefault();
+      select(s.id);
+      const field = $("stroke-name");
+      field.value = s.name ?? "";
+      field.focus();
+      field.select();
+    });
     list.append(li);
   }
 }
@@ -164,6 +175,7 @@ const showPose = latest(async () => {
   picture.dataset.yaw = view.yaw;
   picture.dataset.pitch = view.pitch;
   picture.dataset.revision = res.revision;
+  state.frame = {width: res.width, height: res.height};
   picture.addEventListener("click", (e) => {
     const path = e.target.closest?.("[data-stroke]");
     select(path ? path.getAttribute("data-stroke") : null);
@@ -182,6 +194,8 @@ function makeHandleLayer() {
   layer.addEventListener("pointermove", moveDrag);
   layer.addEventListener("pointerup", endDrag);
   layer.addEventListener("pointercancel", () => { state.dragging = null; drawHandles(); });
+  layer.addEventListener("click", drawClick);
+  layer.addEventListener("dblclick", (e) => { if (state.drawing) { e.preventDefault(); finishDrawing(); } });
   return layer;
 }
 
@@ -230,6 +244,18 @@ function describeSelection() {
   const info = $("selection-info");
   const h = state.handles;
   const s = strokes()[strokeIndex(state.selected)];
+  const field = $("stroke-name");
+  $("selection-edit").hidden = !s;
+  $("delete-stroke").disabled = !s;
+  if (s && document.activeElement !== field) field.value = s.name ?? "";
+  if (s) field.placeholder = s.id;
+  if (state.drawing) {
+    const n = state.drawing.points.length;
+    info.textContent = `Drawing a new ${$("draw-open").checked ? "open" : "closed"} stroke: ${n} handle` +
+      `${n === 1 ? "" : "s"}. Click to add a handle, Alt+click for a sharp corner; Enter or double-click ` +
+      "finishes, Esc cancels.";
+    return;
+  }
   if (!s) { info.textContent = "None. Click a stroke in the list or on the canvas."; return; }
   const name = s.name ?? s.id;
   if (!h) { info.textContent = `${name}`; return; }
@@ -245,6 +271,7 @@ function drawHandles() {
   const layer = $("handles");
   if (!layer) return;
   layer.replaceChildren();
+  if (state.drawing) { drawDrawing(layer); return; }
   const h = state.handles;
   // handles belong to the view they were fetched for; a mirror partner is edited through its source
   if (!h || h.stroke !== state.selected || h.mirror_of) return;
@@ -274,6 +301,7 @@ function canvasPoint(e) {
 }
 
 function startDrag(e) {
+  if (state.drawing) return;
   const index = e.target.dataset?.index;
   if (index === undefined || !state.handles || e.button !== 0) return;
   e.preventDefault();
@@ -309,9 +337,156 @@ async function endDrag() {
   if (!ok) drawHandles();
 }
 
+// -- drawing a new stroke: clicks place the handles of a spline, kept in canvas pixels until it is added --
+
+function startDrawing() {
+  if (!editable()) { say("The file failed to load: fix it first (see the problems above).", "error"); return; }
+  if (state.drawing) return;
+  state.drawing = {points: [], sharp: []};
+  state.dragging = null;
+  $("canvas").classList.add("drawing");
+  $("new-stroke").classList.add("active");
+  $("new-stroke").setAttribute("aria-pressed", "true");
+  say("");
+  drawHandles();
+}
+
+function stopDrawing() {
+  state.drawing = null;
+  $("canvas").classList.remove("drawing");
+  $("new-stroke").classList.remove("active");
+  $("new-stroke").setAttribute("aria-pressed", "false");
+  drawHandles();
+}
+
+function drawClick(e) {
+  if (!state.drawing || e.button !== 0) return;
+  e.preventDefault();
+  e.stopPropagation();
+  // the second click of a double-click finishes (on dblclick) instead of adding the same point again
+  if (e.detail >= 2) return;
+  const p = canvasPoint(e);
+  state.drawing.points.push([p.x, p.y]);
+  state.drawing.sharp.push(e.altKey);
+  drawHandles();
+}
+
+function drawDrawing(layer) {
+  const d = state.drawing;
+  const open = $("draw-open").checked;
+  if (d.points.length > 1) {
+    const poly = document.createElementNS(SVG_NS, open ? "polyline" : "polygon");
+    poly.setAttribute("class", "polygon drawing");
+    poly.setAttribute("points", d.points.map((p) => p.join(",")).join(" "));
+    layer.append(poly);
+  }
+  for (const [i, [x, y]] of d.points.entries()) {
+    let mark;
+    if (d.sharp[i]) {
+      mark = document.createElementNS(SVG_NS, "rect");
+      mark.setAttribute("x", x - 4.5);
+      mark.setAttribute("y", y - 4.5);
+      mark.setAttribute("width", 9);
+      mark.setAttribute("height", 9);
+    } else {
+      mark = document.createElementNS(SVG_NS, "circle");
+      mark.setAttribute("cx", x);
+      mark.setAttribute("cy", y);
+      mark.setAttribute("r", 5);
+    }
+    mark.setAttribute("class", "new-handle" + (d.sharp[i] ? " sharp" : ""));
+    layer.append(mark);
+  }
+}
+
+function freshId() {
+  const ids = new Set(strokes().map((s) => s.id));
+  let n = strokes().length + 1;
+  while (ids.has(`stroke${n}`)) n += 1;
+  return `stroke${n}`;
+}
+
+async function finishDrawing() {
+  const d = state.drawing;
+  if (!d) return;
+  const closed = !$("draw-open").checked;
+  const need = closed ? 3 : 2;
+  if (d.points.length < need) {
+    say(`A ${closed ? "closed" : "open"} spline needs at least ${need} handles (it has ${d.points.length}): ` +
+        "click more, or press Esc to cancel.", "error");
+    return;
+  }
+  if (!state.frame) { say("The canvas is not shown yet: try again.", "error"); return; }
+  // canvas pixels to the view's screen space: the model origin is at the canvas centre (the canvas_offset
+  // of /api/control_points), and the handle layer's viewBox is the canvas
+  const [ox, oy] = [state.frame.width / 2, state.frame.height / 2];
+  const round = (v) => Math.round(v * 100) / 100;
+  const key = {yaw: state.view.yaw, pitch: state.view.pitch, time: state.view.time ?? 0,
+               points: d.points.map(([x, y]) => [round(x - ox), round(y - oy)])};
+  if (d.sharp.some(Boolean)) key.sharp = [...d.sharp];
+  const id = freshId();
+  const stroke = {id, name: id, closed, curve: "spline",
+                  style: {fill: null, stroke: "#000000", width: 2}, keys: [key]};
+  stopDrawing();
+  const ok = await edit("add stroke", [{op: "add", path: "/strokes/-", value: stroke}],
+                        "The new stroke was not added: ");
+  if (ok) select(id);
+}
+
+// -- deleting and renaming the selected stroke --
+
+function referrers(id) {
+  // the format's references to a stroke (the server checks them too, and refuses with its problems)
+  const doc = state.model?.document ?? {};
+  const out = [];
+  for (const s of strokes()) {
+    if (s.id === id) continue;
+    const name = `“${s.name ?? s.id}”`;
+    if (s.mirror_of === id) out.push(`${name} is its mirror`);
+    if (s.same_depth_as === id) out.push(`${name} keeps its depth (same_depth_as)`);
+    if (typeof s.boolean === "string" && s.boolean.split(/[^\w.:-]+/).includes(id))
+      out.push(`${name}'s Boolean expression uses it`);
+  }
+  for (const c of doc.constraints ?? []) {
+    if (c.above === id || c.below === id) out.push(`an overlap constraint (${c.above} above ${c.below})`);
+  }
+  for (const g of doc.groups ?? []) {
+    if ((g.strokes ?? []).includes(id)) out.push(`group “${g.id ?? "?"}”`);
+  }
+  return out;
+}
+
+async function deleteSelected() {
+  const i = strokeIndex(state.selected);
+  if (i < 0) { say("Select a stroke to delete first.", "error"); return; }
+  const s = strokes()[i];
+  const name = s.name ?? s.id;
+  const refs = referrers(s.id);
+  if (refs.length) {
+    say(`“${name}” is not deleted: other parts of the model refer to it: ${refs.join("; ")}. ` +
+        "Remove those references first.", "error");
+    return;
+  }
+  const ok = await edit("delete stroke", [{op: "remove", path: `/strokes/${i}`}],
+                        `“${name}” is not deleted: `);
+  if (ok) { select(null); say(`Deleted “${name}” (Ctrl+Z brings it back).`); }
+}
+
+async function renameSelected() {
+  const field = $("stroke-name");
+  const i = strokeIndex(state.selected);
+  if (i < 0) return;
+  const s = strokes()[i];
+  const name = field.value.trim();
+  if (name === (s.name ?? "")) return;
+  const list = name ? [{op: "add", path: `/strokes/${i}/name`, value: name}]
+                    : (s.name !== undefined ? [{op: "remove", path: `/strokes/${i}/name`}] : []);
+  if (list.length) await edit("rename stroke", list, "Not renamed: ");
+}
+
 // -- changes: operations, undo and redo, always against this tab's revision --
 
-async function change(request) {
+async function change(request, failure = "") {
   if (!editable()) { say("The file failed to load: fix it first (see the problems above).", "error"); return false; }
   try {
     const res = await request(state.revision);
@@ -332,13 +507,13 @@ async function change(request) {
       say(`Not applied: ${e.message}. The current version is shown.`, "error");
       await loadModel();
     } else {
-      report(e);
+      report(e, failure);
     }
     return false;
   }
 }
 
-const edit = (label, list) => change((rev) => api.ops(rev, label, list));
+const edit = (label, list, failure = "") => change((rev) => api.ops(rev, label, list), failure);
 const undo = () => change((rev) => api.undo(rev));
 const redo = () => change((rev) => api.redo(rev));
 
@@ -363,14 +538,38 @@ $("step").addEventListener("change", () => {
 // -- buttons and keys --
 
 $("undo").addEventListener("click", undo);
+$("new-stroke").addEventListener("click", () => (state.drawing ? stopDrawing() : startDrawing()));
+$("delete-stroke").addEventListener("click", deleteSelected);
+$("draw-open").addEventListener("change", drawHandles);
+$("stroke-name").addEventListener("change", renameSelected);
+$("stroke-name").addEventListener("keydown", (e) => {
+  if (e.key === "Enter") { e.preventDefault(); e.target.blur(); }
+  else if (e.key === "Escape") {
+    const s = strokes()[strokeIndex(state.selected)];
+    e.target.value = s?.name ?? "";
+    e.target.blur();
+  }
+});
 $("redo").addEventListener("click", redo);
 
 document.addEventListener("keydown", (e) => {
   const tag = e.target?.tagName;
-  if (tag === "INPUT" || tag === "SELECT" || tag === "TEXTAREA") return;
+  if ((tag === "INPUT" && e.target.type !== "checkbox") || tag === "SELECT" || tag === "TEXTAREA") return;
   const ctrl = e.ctrlKey || e.metaKey;
   const key = e.key.toLowerCase();
-  if (ctrl && key === "z") { e.preventDefault(); (e.shiftKey ? redo : undo)(); }
+  if (state.drawing && !ctrl && e.key === "Enter") { e.preventDefault(); finishDrawing(); }
+  else if (state.drawing && !ctrl && e.key === "Escape") { e.preventDefault(); stopDrawing(); say("Drawing cancelled."); }
+  else if (state.drawing && !ctrl && (e.key === "Backspace" || e.key === "Delete")) {
+    // while drawing: take back the last handle
+    e.preventDefault();
+    state.drawing.points.pop();
+    state.drawing.sharp.pop();
+    drawHandles();
+  }
+  else if (!ctrl && !e.altKey && key === "n") { e.preventDefault(); startDrawing(); }
+  else if (!ctrl && (e.key === "Delete" || e.key === "Backspace")) {
+    if (state.selected !== null) { e.preventDefault(); deleteSelected(); }
+  } else if (ctrl && key === "z") { e.preventDefault(); (e.shiftKey ? redo : undo)(); }
   else if (ctrl && key === "y") { e.preventDefault(); redo(); }
   else if (ctrl && key === "s") {
     e.preventDefault();

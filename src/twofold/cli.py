@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 from twofold import __version__
@@ -217,24 +217,26 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _file_or_bundled(ref: str, names: tuple[str, ...], path_of: Callable[[str], Path]) -> Path:
+    """The file ``ref``, or the bundled file of that name (one of ``names``) when no such file exists."""
+    path = Path(ref)
+    if not path.exists() and ref in names:
+        return path_of(ref)
+    return path
+
+
 def _model_path(ref: str) -> Path:
     """A model file, or the file of the bundled sample of that name when no such file exists."""
     from twofold.samples import SAMPLES, sample_path
 
-    path = Path(ref)
-    if not path.exists() and ref in SAMPLES:
-        return sample_path(ref)
-    return path
+    return _file_or_bundled(ref, SAMPLES, sample_path)
 
 
 def _sheet_path(ref: str) -> Path:
     """A sheet file, or the file of the bundled sheet of that name when no such file exists."""
     from twofold.samples import SHEET_SAMPLES, sheet_sample_path
 
-    path = Path(ref)
-    if not path.exists() and ref in SHEET_SAMPLES:
-        return sheet_sample_path(ref)
-    return path
+    return _file_or_bundled(ref, SHEET_SAMPLES, sheet_sample_path)
 
 
 def _is_sheet(ref: str) -> bool:
@@ -327,9 +329,7 @@ def _cmd_render_scene(args: argparse.Namespace) -> int:
     from twofold.render.video import animation_kind
     from twofold.scene import SCENE_SAMPLES, load_scene, scene_frame, scene_sample_path, write_scene
 
-    path = Path(args.scene)
-    if not path.exists() and args.scene in SCENE_SAMPLES:
-        path = scene_sample_path(args.scene)
+    path = _file_or_bundled(args.scene, SCENE_SAMPLES, scene_sample_path)
     out = Path(args.output)
     if args.frame is not None:
         suffix = out.suffix.lower()

@@ -20,58 +20,22 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
 
 import pytest
+from browser_support import SHOTS, VIEWPORT, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
 
-sync_api = pytest.importorskip("playwright.sync_api", reason="the editor page tests need Playwright's Python package")
+import twofold
+from twofold.editor.server import new_token
+from twofold.editor.session import backup_path
 
-CHROMIUM = os.environ.get("TWOFOLD_CHROMIUM", "/usr/bin/chromium")
-if not Path(CHROMIUM).exists():
-    pytest.skip(f"the editor page tests need Chromium at {CHROMIUM} (apt-get install chromium)",
-                allow_module_level=True)
-
-import twofold  # noqa: E402
-from twofold.editor.server import new_token, prepare_editor  # noqa: E402
-from twofold.editor.session import backup_path  # noqa: E402
-
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
-#: where screenshots go, to be looked at by a person
-SHOTS = Path(os.environ.get("TWOFOLD_SCREENSHOTS", "/tmp"))
 #: edits acknowledged this long before the kill must be on disk (autosave is due within a second)
 SAFE_S = 1.5
 
 SERVE = ("import sys\n"
          "from twofold.editor.server import run_editor\n"
          "run_editor(sys.argv[1], port=0, open_browser=False, token=sys.argv[2])\n")
-
-
-def wait_until(predicate, timeout: float = 5.0) -> None:  # noqa: ANN001
-    end = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > end:
-            pytest.fail(f"not true after {timeout} s")
-        time.sleep(0.02)
-
-
-def on_disk(path: Path) -> dict | None:
-    try:
-        return json.loads(path.read_text("utf-8"))
-    except (OSError, ValueError):
-        return None
-
-
-def canvas_mapping(pg: object) -> tuple[float, float, float]:
-    """(scale, left, top): canvas pixel (x, y) is at page (left + scale·x, top + scale·y)."""
-    box = pg.locator("#picture").bounding_box()  # type: ignore[attr-defined]
-    vb = [float(v) for v in pg.locator("#picture").get_attribute("viewBox").replace(",", " ").split()]  # type: ignore[attr-defined]
-    scale = min(box["width"] / vb[2], box["height"] / vb[3])
-    left = box["x"] + (box["width"] - scale * vb[2]) / 2 - scale * vb[0]
-    top = box["y"] + (box["height"] - scale * vb[3]) / 2 - scale * vb[1]
-    return scale, left, top
 
 
 class ServerProcess:
@@ -107,16 +71,6 @@ class ServerProcess:
         return at
 
 
-@pytest.fixture
-def browser() -> Iterator[object]:
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        try:
-            yield b
-        finally:
-            b.close()
-
-
 def stroke_points(n: int) -> list[tuple[float, float]]:
     """The canvas pixels of the handles of the n-th stroke drawn: small triangles on a 6 × 4 lattice."""
     x, y = 80 + 70 * (n % 6), 80 + 90 * ((n // 6) % 4)
@@ -131,13 +85,13 @@ def test_killing_the_server_during_edits_leaves_the_file_valid_with_the_older_ed
     for round_, mode in enumerate(("after an edit", "mid-way")):
         server = ServerProcess(model, token)
         try:
-            pg = browser.new_page(viewport={"width": 1280, "height": 900})  # type: ignore[attr-defined]
+            pg = browser.new_page(viewport=VIEWPORT)  # type: ignore[attr-defined]
             pg.goto(server.url)
             pg.wait_for_selector("#picture")
             # the restarted server shows what was on disk
             pg.wait_for_function(f"() => document.querySelectorAll('#strokes li').length === {drawn}")
             pg.wait_for_selector('#picture[data-revision="0"]')
-            scale, left, top = canvas_mapping(pg)
+            scale, left, top, _, _ = canvas_mapping(pg)
             acked: list[float] = []  # when the page showed each stroke of this round as applied
             start = time.monotonic()
             kill_at = None
@@ -195,13 +149,19 @@ def test_killing_the_server_during_edits_leaves_the_file_valid_with_the_older_ed
     # a last server starts on the file the second kill left, and shows it
     server = ServerProcess(model, token)
     try:
-        pg = browser.new_page(viewport={"width": 1280, "height": 900})  # type: ignore[attr-defined]
+        pg = browser.new_page(viewport=VIEWPORT)  # type: ignore[attr-defined]
         pg.goto(server.url)
         pg.wait_for_function(f"() => document.querySelectorAll('#strokes li').length === {drawn}")
         pg.wait_for_function(f"() => document.querySelectorAll('#picture [data-stroke]').length === {drawn}")
         pg.screenshot(path=str(SHOTS / "twofold-editor-after-kills.png"))
     finally:
         server.kill()
+
+
+@pytest.fixture
+def model_file(head_file: tuple[Path, dict]) -> Path:
+    """The file the `server` fixture serves: the head less its nose's side key."""
+    return head_file[0]
 
 
 @pytest.fixture
@@ -241,72 +201,61 @@ def view(pg: object, yaw: int) -> None:
 
 
 def test_redrawing_in_the_side_view_adds_a_key_there_and_leaves_the_front(
-        browser: object, head_file: tuple[Path, dict]) -> None:
+        page: tuple[object, list[str]], head_file: tuple[Path, dict]) -> None:
     model, document = head_file
-    editor = prepare_editor(model, autosave_delay_s=0.2)
-    thread = threading.Thread(target=editor.run, daemon=True)
-    thread.start()
-    errors: list[str] = []
-    try:
-        pg = browser.new_page(viewport={"width": 1280, "height": 900})  # type: ignore[attr-defined]
-        pg.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        pg.on("pageerror", lambda e: errors.append(str(e)))
-        pg.goto(editor.url)
-        pg.wait_for_selector("#picture path[data-stroke]")
-        pg.wait_for_selector('#picture[data-yaw="0"][data-pitch="0"]')
-        strokes_markup_front = strokes_markup(pg)
-        before = next(s for s in document["strokes"] if s["id"] == "nose")
-        view(pg, 90)
-        view(pg, 0)
-        front = picture_markup(pg)
+    pg, errors = page
+    pg.wait_for_selector("#picture path[data-stroke]")
+    pg.wait_for_selector('#picture[data-yaw="0"][data-pitch="0"]')
+    strokes_markup_front = strokes_markup(pg)
+    before = next(s for s in document["strokes"] if s["id"] == "nose")
+    view(pg, 90)
+    view(pg, 0)
+    front = picture_markup(pg)
 
-        # the side view, on the grid; the nose has no drawn key there
-        view(pg, 90)
-        side = picture_markup(pg)
-        assert side != front
-        pg.locator('#strokes li[data-stroke="nose"]').click()
-        pg.wait_for_selector("#handles .handle")
-        assert "no key at this view" in pg.locator("#selection-info").text_content()
+    # the side view, on the grid; the nose has no drawn key there
+    view(pg, 90)
+    side = picture_markup(pg)
+    assert side != front
+    pg.locator('#strokes li[data-stroke="nose"]').click()
+    pg.wait_for_selector("#handles .handle")
+    assert "no key at this view" in pg.locator("#selection-info").text_content()
 
-        # drag its first handle: on release a key is made here from the shape shown, and moved
-        box = pg.locator('#handles .handle[data-index="0"]').bounding_box()
-        hx, hy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-        pg.mouse.move(hx, hy)
-        pg.mouse.down()
-        for i in range(1, 6):
-            pg.mouse.move(hx - 5 * i, hy + 4 * i)
-        pg.mouse.up()
-        pg.wait_for_selector('#picture[data-revision="1"]')
-        assert "drawn key" in pg.locator("#selection-info").text_content()
-        assert picture_markup(pg) != side
+    # drag its first handle: on release a key is made here from the shape shown, and moved
+    box = pg.locator('#handles .handle[data-index="0"]').bounding_box()
+    hx, hy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    pg.mouse.move(hx, hy)
+    pg.mouse.down()
+    for i in range(1, 6):
+        pg.mouse.move(hx - 5 * i, hy + 4 * i)
+    pg.mouse.up()
+    pg.wait_for_selector('#picture[data-revision="1"]')
+    assert "drawn key" in pg.locator("#selection-info").text_content()
+    assert picture_markup(pg) != side
 
-        def nose_on_disk() -> dict:
-            return next(s for s in (on_disk(model) or {"strokes": []})["strokes"] if s["id"] == "nose")
+    def nose_on_disk() -> dict:
+        return next(s for s in (on_disk(model) or {"strokes": []})["strokes"] if s["id"] == "nose")
 
-        wait_until(lambda: any((k["yaw"], k["pitch"]) == (90, 0) for k in nose_on_disk()["keys"]))
-        twofold.load(model)
-        after = nose_on_disk()
-        [new] = [k for k in after["keys"] if (k["yaw"], k["pitch"]) == (90, 0)]
-        assert new.get("time", 0) == 0
-        assert len(new["points"]) == len(before["keys"][0]["points"])
-        # every key it had is as it was, the front one first of all
-        assert [k for k in after["keys"] if k is not new] == before["keys"]
-        assert next(k for k in after["keys"] if (k["yaw"], k["pitch"]) == (0, 0)) == before["keys"][0]
-        # and nothing else in the file changed
-        saved = on_disk(model)
-        assert [s for s in saved["strokes"] if s["id"] != "nose"] == \
-            [s for s in document["strokes"] if s["id"] != "nose"]
-        pg.screenshot(path=str(SHOTS / "twofold-editor-side-key.png"))
+    wait_until(lambda: any((k["yaw"], k["pitch"]) == (90, 0) for k in nose_on_disk()["keys"]))
+    twofold.load(model)
+    after = nose_on_disk()
+    [new] = [k for k in after["keys"] if (k["yaw"], k["pitch"]) == (90, 0)]
+    assert new.get("time", 0) == 0
+    assert len(new["points"]) == len(before["keys"][0]["points"])
+    # every key it had is as it was, the front one first of all
+    assert [k for k in after["keys"] if k is not new] == before["keys"]
+    assert next(k for k in after["keys"] if (k["yaw"], k["pitch"]) == (0, 0)) == before["keys"][0]
+    # and nothing else in the file changed
+    saved = on_disk(model)
+    assert [s for s in saved["strokes"] if s["id"] != "nose"] == \
+        [s for s in document["strokes"] if s["id"] != "nose"]
+    pg.screenshot(path=str(SHOTS / "twofold-editor-side-key.png"))
 
-        # browse the grid back to the front: the picture there is the one before the edit
-        view(pg, 0)
-        pg.wait_for_selector('#picture[data-revision="1"]')
-        assert strokes_markup(pg) == strokes_markup_front
-        # the paint order too, compared with the front reached the same way (0 -> 90 -> 0): the depth order's
-        # hysteresis keeps the order of the previous view between strokes of equal depth (the mirror pairs)
-        assert picture_markup(pg) == front
-        pg.screenshot(path=str(SHOTS / "twofold-editor-front-after-side-key.png"))
-        assert errors == []
-    finally:
-        editor.stop()
-        thread.join(10)
+    # browse the grid back to the front: the picture there is the one before the edit
+    view(pg, 0)
+    pg.wait_for_selector('#picture[data-revision="1"]')
+    assert strokes_markup(pg) == strokes_markup_front
+    # the paint order too, compared with the front reached the same way (0 -> 90 -> 0): the depth order's
+    # hysteresis keeps the order of the previous view between strokes of equal depth (the mirror pairs)
+    assert picture_markup(pg) == front
+    pg.screenshot(path=str(SHOTS / "twofold-editor-front-after-side-key.png"))
+    assert errors == []

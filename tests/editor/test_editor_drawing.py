@@ -6,88 +6,14 @@ Skipped, with the reason, where Playwright's Python package or the browser is mi
 
 from __future__ import annotations
 
-import json
-import os
-import threading
-import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-
-sync_api = pytest.importorskip("playwright.sync_api", reason="the editor page tests need Playwright's Python package")
-
-CHROMIUM = os.environ.get("TWOFOLD_CHROMIUM", "/usr/bin/chromium")
-if not Path(CHROMIUM).exists():
-    pytest.skip(f"the editor page tests need Chromium at {CHROMIUM} (apt-get install chromium)",
-                allow_module_level=True)
-
-from twofold.editor.server import prepare_editor  # noqa: E402
-
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
-#: where screenshots go, to be looked at by a person
-SHOTS = Path(os.environ.get("TWOFOLD_SCREENSHOTS", "/tmp"))
-
+from browser_support import SHOTS, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
     return tmp_path / "drawn.json"  # does not exist: the editor starts a new model
-
-
-@pytest.fixture
-def server(model_file: Path) -> Iterator[object]:
-    editor = prepare_editor(model_file, autosave_delay_s=0.2)
-    thread = threading.Thread(target=editor.run, daemon=True)
-    thread.start()
-    try:
-        yield editor
-    finally:
-        editor.stop()
-        thread.join(10)
-
-
-@pytest.fixture
-def page(server: object) -> Iterator[tuple[object, list[str]]]:
-    errors: list[str] = []
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        try:
-            pg = browser.new_page(viewport={"width": 1280, "height": 900})
-            pg.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            pg.goto(server.url)  # type: ignore[attr-defined]
-            yield pg, errors
-        finally:
-            browser.close()
-
-
-def wait_until(predicate, timeout: float = 5.0) -> None:  # noqa: ANN001
-    end = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > end:
-            pytest.fail(f"not true after {timeout} s")
-        time.sleep(0.02)
-
-
-def on_disk(path: Path) -> dict | None:
-    try:
-        return json.loads(path.read_text("utf-8"))
-    except (OSError, ValueError):
-        return None
-
-
-def canvas_mapping(pg: object) -> tuple[float, float, float, float, float]:
-    """(scale, left, top, canvas width, canvas height): canvas pixel (x, y) is at page (left + scale·x, top + scale·y).
-
-    Worked out here from the picture's box and viewBox (SVG's default xMidYMid meet), not by the page.
-    """
-    box = pg.locator("#picture").bounding_box()  # type: ignore[attr-defined]
-    vb = [float(v) for v in pg.locator("#picture").get_attribute("viewBox").replace(",", " ").split()]  # type: ignore[attr-defined]
-    scale = min(box["width"] / vb[2], box["height"] / vb[3])
-    left = box["x"] + (box["width"] - scale * vb[2]) / 2 - scale * vb[0]
-    top = box["y"] + (box["height"] - scale * vb[3]) / 2 - scale * vb[1]
-    return scale, left, top, vb[2], vb[3]
 
 
 def test_draw_rename_delete_undo_and_reload(page: tuple[object, list[str]], model_file: Path) -> None:

@@ -7,30 +7,12 @@ Skipped, with the reason, where Playwright's Python package or the browser is mi
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import threading
-import time
-from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
 
 import pytest
-
-sync_api = pytest.importorskip("playwright.sync_api", reason="the editor page tests need Playwright's Python package")
-
-CHROMIUM = os.environ.get("TWOFOLD_CHROMIUM", "/usr/bin/chromium")
-if not Path(CHROMIUM).exists():
-    pytest.skip(f"the editor page tests need Chromium at {CHROMIUM} (apt-get install chromium)",
-                allow_module_level=True)
-
-from twofold.editor.server import prepare_editor  # noqa: E402
-
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
-#: where screenshots go, to be looked at by a person
-SHOTS = Path(os.environ.get("TWOFOLD_SCREENSHOTS", "/tmp"))
-
+from browser_support import SHOTS, VIEWPORT, browser, page, server, wait_until  # noqa: F401  (fixtures)
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
@@ -40,43 +22,8 @@ def model_file(tmp_path: Path) -> Path:
     return path
 
 
-@pytest.fixture
-def server(model_file: Path) -> Iterator[object]:
-    editor = prepare_editor(model_file, autosave_delay_s=0.2)
-    thread = threading.Thread(target=editor.run, daemon=True)
-    thread.start()
-    try:
-        yield editor
-    finally:
-        editor.stop()
-        thread.join(10)
-
-
-@pytest.fixture
-def page(server: object) -> Iterator[tuple[object, list[str]]]:
-    errors: list[str] = []
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        try:
-            pg = browser.new_page(viewport={"width": 1280, "height": 900})
-            pg.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            pg.goto(server.url)  # type: ignore[attr-defined]
-            yield pg, errors
-        finally:
-            browser.close()
-
-
 def svg(pg: object) -> str:
     return pg.locator("#picture").evaluate("e => e.outerHTML")  # type: ignore[attr-defined]
-
-
-def wait_until(predicate, timeout: float = 5.0) -> None:  # noqa: ANN001
-    end = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > end:
-            pytest.fail(f"not true after {timeout} s")
-        time.sleep(0.02)
 
 
 def test_the_page_shows_browses_edits_and_undoes(page: tuple[object, list[str]], model_file: Path) -> None:

@@ -97,15 +97,22 @@ def _find_non_finite(node: Any, path: tuple[Any, ...]):  # noqa: ANN202
             yield from _find_non_finite(v, (*path, i))
 
 
+def document_text(path: Path, what: str, kind: str) -> str:
+    """The text of a twofold document file (UTF-8, a byte-order mark allowed), for any of the formats.
+
+    ``what`` names the file in a read error ("a model file"), ``kind`` the format in a decoding error.
+    """
+    raw = read_input(path, what)
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise FileFormatError(f"{path}: byte {e.start}: not UTF-8 text, so not a twofold {kind}") from None
+
+
 def read_document(path: str | os.PathLike[str]) -> Any:
     """The parsed JSON of a model file, or a `FileFormatError` saying why it can't be read."""
     p = Path(path)
-    raw = read_input(p, "a model file")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise FileFormatError(f"{p}: byte {e.start}: not UTF-8 text, so not a twofold JSON file") from None
-    return parse_json(text, str(p))
+    return parse_json(document_text(p, "a model file", "JSON file"), str(p))
 
 
 @lru_cache(maxsize=1)

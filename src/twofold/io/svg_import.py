@@ -248,6 +248,20 @@ def _numbers(text: str) -> list[float]:
     return [float(t) for t in re.findall(_NUMBER, text)]
 
 
+def parse_scanned(raw: bytes, scan: _Scan, source: str) -> tuple[se.SVG, tuple[float, float, float, float],
+                                                                   NDArray[np.float64]]:
+    """svgelements' reading of a scanned SVG (its copies by reference left out), its canvas box, and the
+    viewport transform (viewBox → width × height, 3 × 3) that svgelements folds into every shape."""
+    data = _without_uses(raw) if scan.uses else raw
+    try:
+        svg = se.SVG.parse(io.BytesIO(data), reify=False, on_error="ignore")
+    except (ValueError, ZeroDivisionError, ET.ParseError) as e:
+        raise FileFormatError(f"{source}: svgelements cannot read it: {e}") from None
+    box = _canvas_box(scan, svg, source)
+    viewport = _matrix(se.Matrix(svg.viewbox_transform)) if "viewBox" in scan.root_attrs else np.eye(3)
+    return svg, box, viewport
+
+
 def _canvas_box(scan: _Scan, svg: se.SVG, source: str) -> tuple[float, float, float, float]:
     attrs = scan.root_attrs
     if "viewBox" in attrs:
@@ -454,14 +468,8 @@ def _read_view(path: Path, yaw: float, pitch: float, warnings: list[str]) -> _Vi
                 raise FileFormatError(f"{source}: {el.place}: {el.describe()}: cannot read the path data "
                                       f"{shown!r}: it must start with M and hold SVG path commands")
 
-    data = _without_uses(raw) if scan.uses else raw
-    try:
-        svg = se.SVG.parse(io.BytesIO(data), reify=False, on_error="ignore")
-    except (ValueError, ZeroDivisionError, ET.ParseError) as e:
-        raise FileFormatError(f"{source}: svgelements cannot read it: {e}") from None
-    box = _canvas_box(scan, svg, source)
-    # svgelements includes the viewport transform (viewBox → width × height); drawings stay in viewBox units
-    viewport = _matrix(se.Matrix(svg.viewbox_transform)) if "viewBox" in scan.root_attrs else np.eye(3)
+    svg, box, viewport = parse_scanned(raw, scan, source)
+    # drawings stay in viewBox units
     to_user = np.linalg.inv(viewport)
     centre = np.array([box[0] + box[2] / 2.0, box[1] + box[3] / 2.0])
 

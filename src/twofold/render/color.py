@@ -150,6 +150,17 @@ def paint_color(text: str | None) -> RGBA | None:
     return parse_color(text)
 
 
+def paint_problems(text: object, where: str) -> list[tuple[str, str]]:
+    """A document's problem with a paint at JSON pointer ``where`` ([] when it reads, or is absent)."""
+    if text is None:
+        return []
+    try:
+        paint_color(text)  # type: ignore[arg-type]
+    except RenderError as e:
+        return [(where, str(e))]
+    return []
+
+
 def to_hex(rgba: RGBA) -> str:
     """``#rrggbb`` of a parsed colour (alpha dropped: SVG 1.1 carries it in ``*-opacity``)."""
     r, g, b = (round(c * 255.0) for c in rgba[:3])

@@ -21,10 +21,17 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from twofold.errors import FileFormatError, ModelError, RenderError
+from twofold.errors import FileFormatError, ModelError
 from twofold.io.atomic import write_text_atomic
-from twofold.io.files import read_input
-from twofold.io.jsonfile import describe, dumps, header_problems, parse_json, pointer, schema_problems
+from twofold.io.jsonfile import (
+    describe,
+    document_text,
+    dumps,
+    header_problems,
+    parse_json,
+    pointer,
+    schema_problems,
+)
 from twofold.io.jsonfile import load as load_model
 from twofold.model.core import Metadata, Model
 from twofold.scene.camera import Projection
@@ -220,15 +227,9 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
             out.append((f"/objects/{i}/id", f"object id {o['id']!r} is already used by /objects/{seen[o['id']]}"))
         else:
             seen[o["id"]] = i
-    background = doc.get("output", {}).get("background")
-    if background is not None:
-        from twofold.render.color import paint_color
+    from twofold.render.color import paint_problems
 
-        try:
-            paint_color(background)
-        except RenderError as e:
-            out.append(("/output/background", str(e)))
-    return out
+    return out + paint_problems(doc.get("output", {}).get("background"), "/output/background")
 
 
 def check_document(doc: Any) -> list[Problem]:
@@ -322,12 +323,7 @@ def scene_from_document(doc: dict[str, Any], models: dict[int, Model]) -> Scene:
 
 
 def _read(path: Path) -> Any:
-    raw = read_input(path, "a scene file")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise FileFormatError(f"{path}: byte {e.start}: not UTF-8 text, so not a twofold scene file") from None
-    return _parse(text, str(path))
+    return _parse(document_text(path, "a scene file", "scene file"), str(path))
 
 
 def _parse(text: str, source: str) -> Any:

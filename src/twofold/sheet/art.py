@@ -39,10 +39,8 @@ What is decided here:
 
 from __future__ import annotations
 
-import io
 import math
 import os
-import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -59,14 +57,13 @@ from twofold.io.resample import sample_cubics
 
 # The importer's readers are private there; they are used, not copied, so that an SVG is read one way.
 from twofold.io.svg_import import (
-    _canvas_box,
     _Element,
     _matrix,
     _opacity,
     _scan,
     _style,
     _subpaths,
-    _without_uses,
+    parse_scanned,
 )
 from twofold.model.core import Style
 
@@ -605,15 +602,8 @@ def read_art(source: str | os.PathLike[str] | bytes, tolerance: float = 0.25) ->
     for el in scan.uses:
         warnings.append(f"{name}: {el.place}: {el.describe()} is a copy by reference, which a sheet does not "
                         "read: skipped (draw each shape as an element of its own)")
-    data = _without_uses(raw) if scan.uses else raw
-    try:
-        svg = se.SVG.parse(io.BytesIO(data), reify=False, on_error="ignore")
-    except (ValueError, ZeroDivisionError, ET.ParseError) as e:
-        raise FileFormatError(f"{name}: svgelements cannot read it: {e}") from None
-    box = _canvas_box(scan, svg, name)
-    # svgelements includes the viewport transform (viewBox → width × height); art stays in viewBox units,
-    # with the viewBox's corner at (0, 0)
-    viewport = _matrix(se.Matrix(svg.viewbox_transform)) if "viewBox" in scan.root_attrs else np.eye(3)
+    svg, box, viewport = parse_scanned(raw, scan, name)
+    # art stays in viewBox units, with the viewBox's corner at (0, 0)
     shift = np.array([[1.0, 0.0, -box[0]], [0.0, 1.0, -box[1]], [0.0, 0.0, 1.0]])
     places = {el.id: el for el in reversed(scan.shapes) if el.id is not None}
     places.update({el.id: el for el in scan.others if el.id is not None})

@@ -27,10 +27,17 @@ from typing import Any
 import numpy as np
 import shapely
 
-from twofold.errors import FileFormatError, ModelError, RenderError, SheetError, SheetFileError
+from twofold.errors import FileFormatError, ModelError, SheetError, SheetFileError
 from twofold.io.atomic import write_text_atomic
-from twofold.io.files import read_input
-from twofold.io.jsonfile import describe, dumps, header_problems, parse_json, pointer, schema_problems
+from twofold.io.jsonfile import (
+    describe,
+    document_text,
+    dumps,
+    header_problems,
+    parse_json,
+    pointer,
+    schema_problems,
+)
 
 # The scene's track rule (keys in increasing time, no easing on the last key) is used, not copied, so
 # that every keyframed value in twofold is checked and worded one way.
@@ -308,15 +315,9 @@ def _semantic_problems(doc: dict[str, Any]) -> list[Problem]:
                                            f"/operations/{ids[op['id']]}"))
             ids.setdefault(op["id"], i)
         out += _OPERATION_RULES[op["type"]](op, where)
-    background = doc.get("output", {}).get("background")
-    if background is not None:
-        from twofold.render.color import paint_color
+    from twofold.render.color import paint_problems
 
-        try:
-            paint_color(background)
-        except RenderError as e:
-            out.append(("/output/background", str(e)))
-    return out
+    return out + paint_problems(doc.get("output", {}).get("background"), "/output/background")
 
 
 def _art_problems(doc: dict[str, Any], base: Path) -> list[Problem]:
@@ -429,12 +430,7 @@ def _parse(text: str, source: str) -> Any:
 
 
 def _read(path: Path) -> Any:
-    raw = read_input(path, "a sheet file")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise FileFormatError(f"{path}: byte {e.start}: not UTF-8 text, so not a twofold sheet file") from None
-    return _parse(text, str(path))
+    return _parse(document_text(path, "a sheet file", "sheet file"), str(path))
 
 
 def _build(doc: Any, base: Path, source: str) -> Sheet:

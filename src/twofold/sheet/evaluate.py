@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -38,6 +39,9 @@ from twofold.sheet.clip import RollingArt, clip_tree, densify, stroke_half_width
 from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
+
+if TYPE_CHECKING:
+    from twofold.scene.keyframes import Track, TrackCurve
 
 #: boundary mesh step when the sheet gives none, as a fraction of the silhouette's perimeter
 DEFAULT_STEP_FRACTION = 1.0 / 100.0
@@ -57,11 +61,6 @@ def _read_side(source: ArtSource, base: str, side: str) -> Art:
     return read_art(path if path.is_absolute() else Path(base) / path)
 
 
-def _track_value(track: object, time: float) -> NDArray[np.float64]:
-    from twofold.scene.keyframes import TrackCurve
-
-    curve = TrackCurve(track)  # type: ignore[arg-type]
-    return curve.sample(np.array([time]))[0]
 
 
 class SheetEvaluator:
@@ -87,6 +86,7 @@ class SheetEvaluator:
         # computed state of folds, kept between frames: factorised crease refinements, split art
         self._crease_cache: dict[object, object] = {}
         self._dense_art: dict[int, ArtNode] = {}
+        self._curves: dict[int, tuple[Track, TrackCurve]] = {}
         self._pad = max(stroke_half_width(self.front.root), stroke_half_width(self.back.root))
         for i, op in enumerate(self.ops):
             where = f"operations/{i} ({type(op).__name__.lower()}{' ' + repr(op.id) if op.id else ''})"
@@ -168,6 +168,15 @@ class SheetEvaluator:
 
     # ------------------------------------------------------------------------------------ posing
 
+    def _value(self, track: Track, time: float) -> NDArray[np.float64]:
+        """A keyframed value at ``time``; each track is compiled once, on first use."""
+        from twofold.scene.keyframes import TrackCurve
+
+        curve = self._curves.get(id(track))
+        if curve is None or curve[0] is not track:
+            curve = self._curves[id(track)] = (track, TrackCurve(track))
+        return curve[1].sample(np.array([time]))[0]
+
     @property
     def duration(self) -> float:
         """Seconds: the sheet's own, else its last key (at least 1)."""
@@ -189,7 +198,7 @@ class SheetEvaluator:
         if self._roll is not None:
             drawables = self._rolled(time)
         elif self._twist is not None:
-            drawables = self._twist.drawables(float(_track_value(self._twist.op.amount, time)[0]))
+            drawables = self._twist.drawables(float(self._value(self._twist.op.amount, time)[0]))
         elif self._handles is not None:
             drawables = self._dragged(time)
         else:
@@ -201,13 +210,13 @@ class SheetEvaluator:
         if self._handles is None:
             return None
         op, solver, nearest = self._handles
-        xy = _track_value(op.positions, time).reshape(-1, 2)
+        xy = self._value(op.positions, time).reshape(-1, 2)
         return solver.solve(xy)  # type: ignore[attr-defined,no-any-return]
 
     def _rolled(self, time: float) -> list[Drawable]:
         assert self._roll is not None
         op, rolling, mesh, rest = self._roll
-        amount = float(np.clip(_track_value(op.amount, time)[0], 0.0, 1.0))
+        amount = float(np.clip(self._value(op.amount, time)[0], 0.0, 1.0))
         posed = self._handle_positions(time)
         screen = mesh.vertices if posed is None else posed
         out: list[Drawable] = []
@@ -232,12 +241,16 @@ class SheetEvaluator:
         for i, op in enumerate(self.ops):
             assert isinstance(op, Fold)
             where = f"operations/{i} (fold{' ' + repr(op.id) if op.id else ''})"
-            angle = float(np.clip(_track_value(op.angle, time)[0], 0.0, 180.0))
+            angle = float(np.clip(self._value(op.angle, time)[0], 0.0, 180.0))
             if angle <= 0.0:
                 continue
             roi = shapely.Polygon(op.roi) if op.roi is not None else None
-            shown = shapely.union_all([p.screen_region() for p in pieces if not p.edge_on])
-            region = shown if roi is None else shown.intersection(roi)
+
+            def region(pieces: list[Piece] = pieces, roi: shapely.Geometry | None = roi) -> shapely.Geometry:
+                # what the fold's line slides along: the sheet as it lies, within the region of interest
+                shown = shapely.union_all([p.screen_region() for p in pieces if not p.edge_on])
+                return shown if roi is None else shown.intersection(roi)
+
             p0, p1 = fold_line_at([(k.time, k.line) for k in op.line], time, region, where)
             refine = None if op.refine is None else (op.refine.theta_deg, op.refine.length)
             pieces = fold_pieces(pieces, p0, p1, op.part, angle, op.direction, roi, refine, where,

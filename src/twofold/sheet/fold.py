@@ -31,6 +31,7 @@ again loses its earlier crease refinement (the pieces it leaves in place keep th
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -334,12 +335,14 @@ def _boundary_params(ring: shapely.LineString, p0: NDArray[np.float64], p1: NDAr
 
 
 def fold_line_at(keys: list[tuple[float, NDArray[np.float64]]], time: float,
-                 region: shapely.Geometry, where: str = "fold") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+                 region: shapely.Geometry | Callable[[], shapely.Geometry],
+                 where: str = "fold") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The fold line at ``time`` from keyed lines (time, (2, 2)), in-betweens moved along ``region``'s border.
 
     As in Yeh et al. Fig. 11, a key line is taken where it crosses the border of the region it folds
     (its two outermost crossings); between two keys each end slides along the border, the shorter way
     round, and the in-between line joins the two. Before the first key and after the last the line holds.
+    ``region`` may be a function that gives it: it is then made only for an in-between line.
     """
     keys = sorted(keys, key=lambda k: k[0])
     if len(keys) == 1 or time <= keys[0][0]:
@@ -351,7 +354,7 @@ def fold_line_at(keys: list[tuple[float, NDArray[np.float64]]], time: float,
     k = int(np.searchsorted([t for t, _ in keys], time, side="right")) - 1
     (t0, l0), (t1, l1) = keys[k], keys[k + 1]
     f = (time - t0) / (t1 - t0)
-    poly = _component(region, (l0[0] + l0[1]) / 2.0)
+    poly = _component(region() if callable(region) else region, (l0[0] + l0[1]) / 2.0)
     if poly.is_empty:
         raise SheetError(f"{where}: nothing of the shape is left to fold along")
     ring = shapely.LineString(poly.exterior.coords)

@@ -5,6 +5,10 @@
 import * as api from "./api.js";
 import {ApiError} from "./api.js";
 import {ViewGrid} from "./viewgrid.js";
+import {ctx} from "./context.js";
+
+// modules of the page that add a panel or a tool; each uses only ./context.js and ./api.js
+const PANELS = [];
 
 const SVG_NS = "http://www.w3.org/2000/svg";
 const $ = (id) => document.getElementById(id);
@@ -116,6 +120,7 @@ const loadModel = latest(async () => {
     showPose();
     refreshSelection();
   }
+  ctx.emit("model", m);
 });
 
 function renderStrokes() {
@@ -184,6 +189,7 @@ const showPose = latest(async () => {
   handles.setAttribute("viewBox", picture.getAttribute("viewBox") ?? `0 0 ${res.width} ${res.height}`);
   $("canvas").replaceChildren(picture, handles);
   markSelected();
+  ctx.emit("pose", res);
   if (res.revision !== state.revision) loadModel();
 });
 
@@ -215,6 +221,7 @@ function select(id) {
   markSelected();
   drawHandles();
   refreshSelection();
+  ctx.emit("select", id);
 }
 
 function refreshSelection() {
@@ -525,6 +532,7 @@ function setView(view) {
   $("view-out").textContent = `yaw ${state.view.yaw}°, pitch ${state.view.pitch}°`;
   showPose();
   refreshHandles();
+  ctx.emit("view", state.view);
 }
 
 const grid = new ViewGrid($("viewgrid"), (view) => setView(view));
@@ -607,6 +615,11 @@ function connect() {
         "error");
   });
 }
+
+Object.assign(ctx, {state, edit, change, setView, select, say, report, reload: loadModel, grid});
+
+// the panels: each registers its listeners with ctx when imported (after ctx is filled in)
+await Promise.all(PANELS.map((name) => import(`./${name}.js`)));
 
 connect();
 loadModel();

@@ -214,6 +214,11 @@ def build_parser() -> argparse.ArgumentParser:
     isv.add_argument("views", nargs="+", metavar="FILE@YAW,PITCH", help="an SVG file and the view it is drawn in")
     isv.add_argument("-o", "--output", required=True, help="the model file to write (.json)")
     isv.add_argument("--name", help="the model's name (default: the output file's name)")
+
+    from twofold.export.commands import add_export_parsers
+
+    exp = sub.add_parser("export", help="write a model, scene or sheet for other programs (Lottie, sprites, HTML)")
+    add_export_parsers(exp.add_subparsers(dest="format", metavar="FORMAT", parser_class=_Parser, required=True))
     return p
 
 
@@ -524,10 +529,16 @@ def _cmd_import(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from twofold.export.commands import run_export
+
+    return run_export(args)
+
+
 COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "views": _cmd_views,
             "sheet": _cmd_sheet, "animate": _cmd_animate, "edit": _cmd_edit, "render-scene": _cmd_render_scene,
             "info": _cmd_info,
-            "validate": _cmd_validate, "import": _cmd_import}
+            "validate": _cmd_validate, "import": _cmd_import, "export": _cmd_export}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

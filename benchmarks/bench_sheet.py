@@ -13,7 +13,9 @@ triangles; the counts actually reached are printed. Stages:
 - mesh and parameterisation: `triangulate` of the silhouette, the four corners snapped onto its
   boundary, and `rectangle_map` (the harmonic map, its factorisation included; a new mesh each run);
 - manipulation: one `ArapSolver.solve` with 4 handles, a new drag position each call (factorised once);
-- roll, twist, fold: one `SheetEvaluator.frame` each, drawables included, on a sheet with one roll at
+- roll, twist, fold: one `SheetEvaluator.frame` each, drawables included (a twist frame places its
+  points at once and makes the drawable objects when they are read: both are timed, and the placing
+  alone is printed below the table), on a sheet with one roll at
   amount 0.5, one twist at amount 1, one fold at 180° with the crease refinement; each evaluator is
   built once, outside the timing, and warmed with one frame.
 
@@ -342,6 +344,10 @@ def main(argv: list[str] | None = None) -> int:
 
             stages.append((label, frame, median_seconds(frame, 1, repeat=rep), PAPER_S[name]))
         drawn = {name: len(built[name].frame(0.0).drawables) for name in built}
+        # the twist places every point when the frame is made and builds its drawable objects when they
+        # are first read: the placing alone, for comparison (not a row of the paper's table)
+        twist_ev = built["twist"]
+        t_placed = median_seconds(lambda: twist_ev.frame(0.0), 1, repeat=rep)
 
         print("Double-sided sheet at the paper's size (paper: 3,800 triangles, ~40,000 segments; 2.66 GHz CPU)")
         print(f"  ours: mesh {len(mesh.vertices):,} vertices, {len(mesh.triangles):,} triangles "
@@ -366,6 +372,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"MISS: {len(misses)} of {len(stages)} stages are less than {SPEEDUP_TARGET:g}× faster than the paper: "
               f"{', '.join(misses)}" if misses else
               f"all {len(stages)} stages at least {SPEEDUP_TARGET:g}× faster than the paper")
+        print(f"\ntwist frame without making its {drawn['twist']:,} drawable objects (every point placed, "
+              f"Bézier control points included): {t_placed * 1e3:.2f} ms")
         print("\nonce per sheet (not in the paper's table; single runs):")
         for label, t in info:
             print(f"  {label}: {t * 1e3:.0f} ms")

@@ -44,6 +44,10 @@ class Drawable:
     #: stroke colour instead of stroking the path; ``line_subpaths`` are where further rings start
     line_outline: NDArray[np.float64] | None = None
     line_subpaths: tuple[int, ...] = ()
+    #: a clipping region in canvas pixels: closed polylines ((K, 2) each, the last point not repeated),
+    #: filled even–odd; only what lies inside is painted. Empty: no clip. Drawables that share a clip
+    #: share the tuple itself (renderers then set it once for the run of them).
+    clip: tuple[NDArray[np.float64], ...] = ()
 
     def parts(self) -> list[NDArray[np.float64]]:
         """The control polygons of each subpath, each in the layout above."""
@@ -51,6 +55,22 @@ class Drawable:
             return [self.points]
         cuts = [0, *self.subpaths, len(self.points)]
         return [self.points[a:b] for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+
+
+def derived(template: Drawable, stroke_id: str, points: NDArray[np.float64],
+            clip: tuple[NDArray[np.float64], ...] = ()) -> Drawable:
+    """``template`` with another id, control polygon and clip, every other field kept.
+
+    What `dataclasses.replace` does, without re-running the checks of the constructor: for frames that
+    build thousands of drawables from templates that are already valid.
+    """
+    out = object.__new__(Drawable)
+    fields = out.__dict__
+    fields.update(template.__dict__)
+    fields["stroke_id"] = stroke_id
+    fields["points"] = points
+    fields["clip"] = clip
+    return out
 
 
 class Frame:

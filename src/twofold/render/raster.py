@@ -31,7 +31,7 @@ from twofold.errors import RenderError
 from twofold.frame import Drawable, Frame
 from twofold.io.atomic import check_output_folder, write_bytes_atomic
 from twofold.render.color import RGBA, paint_color, resolve_style
-from twofold.render.svg import check_points, pixel_size, svg_document
+from twofold.render.svg import check_clip, check_points, pixel_size, svg_document
 
 __all__ = ["BACKENDS", "ENV_VAR", "backend_name", "encode_png", "frame_png", "png_bytes", "rasterize", "render_rgba",
            "rgb_of", "write_png"]
@@ -135,6 +135,15 @@ def _skia_path(Path: Any, parts: list[list[float]], closed: bool, evenodd: bool,
     return path
 
 
+def _clip_path(d: Drawable, skia: Any) -> Any:
+    """The skia path of a drawable's clip: its rings as polygons, even–odd."""
+    path = skia.Path()
+    path.setFillType(skia.PathFillType.kEvenOdd)
+    for ring in check_clip(d):
+        path.addPoly([skia.Point(x, y) for x, y in ring], True)
+    return path
+
+
 def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> NDArray[np.uint8]:
     skia: Any = _skia
     surface, canvas, read_info = _skia_target(skia, width, height)
@@ -150,7 +159,16 @@ def _render_skia(frame: Frame, width: int, height: int, matte: RGBA | None) -> N
     canvas.save()
     try:
         canvas.scale(width / frame.width, height / frame.height)
+        clipped: object = None  # the clip set on the canvas now (drawables in a run share it)
         for d in frame.drawables:
+            if d.clip is not clipped:
+                if clipped is not None:
+                    canvas.restore()
+                    clipped = None
+                if d.clip:
+                    canvas.save()
+                    canvas.clipPath(_clip_path(d, skia), skia.ClipOp.kIntersect, True)
+                    clipped = d.clip
             parts = [check_points(d)] if not d.subpaths else [
                 check_points(Drawable(d.stroke_id, part, d.closed, d.style, d.depth)) for part in d.parts()]
             st = resolved_by_id.get(id(d.style))

@@ -13,6 +13,8 @@ from collections.abc import Iterable
 from functools import lru_cache
 from xml.sax.saxutils import escape
 
+import numpy as np
+
 from twofold.errors import RenderError
 from twofold.frame import Drawable, Frame
 from twofold.io.atomic import write_text_atomic
@@ -107,6 +109,23 @@ def check_points(d: Drawable) -> list[float]:
     return flat
 
 
+def check_clip(d: Drawable) -> list[list[list[float]]]:
+    """The rings of ``d``'s clip as lists of [x, y], after checking them.
+
+    Raises
+    ------
+    RenderError
+        A ring that is not a finite (K, 2) array of three or more points.
+    """
+    rings = []
+    for ring in d.clip:
+        pts = np.asarray(ring, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3 or not np.all(np.isfinite(pts)):
+            raise RenderError(f"stroke {d.stroke_id!r}: clip: expected finite (K, 2) rings of 3 or more points")
+        rings.append(pts.tolist())
+    return rings
+
+
 @lru_cache(maxsize=65536)
 def _ids(stroke_id: str) -> tuple[str, str]:
     """(XML-safe id, escaped ``data-stroke`` value) of a stroke id."""
@@ -165,7 +184,20 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
     templates = _TEMPLATES
     # styles are shared objects within a frame; an identity lookup is cheaper than hashing a Style
     local_styles: dict[int, str] = {}
+    # a run of drawables under one clip goes in one group that refers to it
+    clip_ids: dict[int, str] = {}
+    open_clip: object = None
     for d in drawables:
+        if d.clip is not open_clip and (d.clip or open_clip is not None):
+            if open_clip is not None:
+                out.append("</g>\n")
+            open_clip = None
+            if d.clip:
+                cid = clip_ids.get(id(d.clip))
+                if cid is None:
+                    cid = clip_ids[id(d.clip)] = _clip_path(d, used, id_prefix, out)
+                out.append(f'<g clip-path="url(#{cid})">\n')
+                open_clip = d.clip
         if d.line_outline is not None:
             out.append(_outlined_line(d, used, id_prefix))
             continue
@@ -188,6 +220,18 @@ def path_elements(drawables: Iterable[Drawable], used: set[str], out: list[str],
             out.append(template % (safe, data, *flat, flat[0], flat[1], style))
         else:
             out.append(template % (safe, data, *flat, style))
+    if open_clip is not None:
+        out.append("</g>\n")
+
+
+def _clip_path(d: Drawable, used: set[str], id_prefix: str, out: list[str]) -> str:
+    """Append the ``<clipPath>`` of ``d``'s clip to ``out``; its id."""
+    rings = ["M" + " ".join(f"{x:.2f} {y:.2f}" for x, y in ring) + " Z" for ring in check_clip(d)]
+    safe = id_prefix + "clip"
+    safe = _unique(safe, used) if safe in used else safe
+    used.add(safe)
+    out.append(f'<clipPath id="{safe}"><path d="{" ".join(rings)}" clip-rule="evenodd"/></clipPath>\n')
+    return safe
 
 
 def _path_data(d: Drawable) -> str:

@@ -209,7 +209,8 @@ class SceneRenderer:
                 drawables.append(dataclasses.replace(
                     d, stroke_id=f"{v.object_id}/{d.stroke_id}", points=d.points * v.scale + offset,
                     style=dataclasses.replace(d.style, stroke_width=d.style.stroke_width * v.scale),
-                    depth=-v.distance + v.world_scale * d.depth, line_outline=outline))
+                    depth=-v.distance + v.world_scale * d.depth, line_outline=outline,
+                    clip=tuple(r * v.scale + offset for r in d.clip)))
             warnings += [f"object {v.object_id!r}: {w}" for w in f.warnings]
         out = self.scene.output
         return Frame(float(self.width), float(self.height), out.background, tuple(drawables), time=float(time),

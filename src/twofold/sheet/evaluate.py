@@ -25,6 +25,7 @@ a `SheetError` that says the combination is not supported yet.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -33,7 +34,7 @@ import shapely
 from numpy.typing import NDArray
 
 from twofold.errors import SheetError
-from twofold.frame import Drawable, Frame
+from twofold.frame import Drawable, Frame, derived
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
 from twofold.sheet.clip import RollingArt, clip_tree, densify, stroke_half_width, to_drawables
 from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
@@ -51,6 +52,7 @@ MAX_SEGMENT_PX = 4.0
 SECTION_SAMPLES = 257
 #: strips across a twisted band that draw its shading
 TWIST_SHADES = 6
+_SHADE_EDGES = np.linspace(0.0, 1.0, TWIST_SHADES + 1)
 
 
 def _read_side(source: ArtSource, base: str, side: str) -> Art:
@@ -198,7 +200,9 @@ class SheetEvaluator:
         if self._roll is not None:
             drawables = self._rolled(time)
         elif self._twist is not None:
-            drawables = self._twist.drawables(float(self._value(self._twist.op.amount, time)[0]))
+            return Frame(self.width, self.height, self.sheet.output.background, None, time=time,
+                         warnings=tuple(self.warnings),
+                         _lazy=self._twist.frame(float(self._value(self._twist.op.amount, time)[0])))
         elif self._handles is not None:
             drawables = self._dragged(time)
         else:
@@ -341,6 +345,7 @@ class _TwistPlan:
         self.strip = strip
         self.inside = inside
         self.outside = silhouette.difference(strip)
+        self._shade_styles: dict[float, object] = {}
 
     def _to_sheet(self, x: float, y: float) -> NDArray[np.float64]:
         return x * self.ex + y * self.ey
@@ -348,16 +353,35 @@ class _TwistPlan:
     def section(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return np.interp(x, self.xs, self.lo), np.interp(x, self.xs, self.hi)
 
-    def drawables(self, amount: float) -> list[Drawable]:
-        from twofold.sheet.twist import art_to_twisted, band_polygons, twist_pattern
-
-        op = self.op
-        pattern = twist_pattern(op.alpha, op.beta, amount, length=1.0)
-        out: list[Drawable] = []
+    def _prepare(self) -> None:
+        """What every frame shares, made on the first frame: the flat part, and each side's art inside the
+        strip (long segments split, strokes that leave the strip turned into areas) as drawables."""
+        self._flat: list[Drawable] = []
         if not self.outside.is_empty:
             flat = clip_tree(self.front.root, self.outside, stroke_outlines=True)
             if flat is not None:
-                out += to_drawables(flat, prefix="flat/")
+                self._flat = to_drawables(flat, prefix="flat/")
+        self._sides = tuple(_Templates(clip_tree(art, self.strip, max_segment=MAX_SEGMENT_PX, stroke_outlines=True,
+                                                 stroke_pad=self.pad), self)
+                            for art in (self.dense_front, self.dense_back))
+        # the shading darkens the sheet only: not a notch in its outline, nor past its ends
+        self._inside_clip = tuple(np.asarray(r.coords)[:-1] for g in getattr(self.inside, "geoms", [self.inside])
+                                  if g.geom_type == "Polygon" for r in (g.exterior, *g.interiors))
+
+    def frame(self, amount: float) -> Callable[[], tuple[Drawable, ...]]:
+        """The strip twisted by ``amount``: every art point placed now, the drawables made from them when
+        the returned function is called (the `Frame`'s lazy drawables).
+
+        The bands of one side follow each other along the strip without overlapping, so each shape of a
+        side is placed by the band its left end lies in; a shape that reaches past that band's stretch is
+        clipped to the band's outline, and placed again, clipped, by each further band it reaches.
+        """
+        from twofold.sheet.twist import band_polygons, twist_pattern, twisted_y
+
+        if not hasattr(self, "_sides"):
+            self._prepare()
+        pattern = twist_pattern(self.op.alpha, self.op.beta, amount, length=1.0)
+        bands = []
         for band in band_polygons(pattern):
             x0 = self.x_lo + band.x[0] * self.length
             x1 = self.x_lo + band.x[-1] * self.length
@@ -366,72 +390,244 @@ class _TwistPlan:
             # a band alive at either end of the twist goes on past it, as the end's state
             x0 = self.s_lo if band.x[0] <= 1e-9 else x0
             x1 = self.s_hi if band.x[-1] >= 1.0 - 1e-9 else x1
-            span = abs(self.y_b - self.y_a) * 4 + (self.s_hi - self.s_lo)
-            window = shapely.Polygon([self._to_sheet(x0, self.y_a - span), self._to_sheet(x1, self.y_a - span),
-                                      self._to_sheet(x1, self.y_b + span), self._to_sheet(x0, self.y_b + span)])
-            art = self.dense_front if band.side == FRONT else self.dense_back
-            clipped = clip_tree(art, window.intersection(self.strip), max_segment=MAX_SEGMENT_PX,
-                                stroke_outlines=True, stroke_pad=self.pad)
-            if clipped is None:
+            bands.append((band, x0, x1))
+        # each band's shading strips and (last) its outline, the clip of its shapes that reach past it
+        outlines = [self._band_rings(band, _SHADE_EDGES) for band, _, _ in bands]
+        rings = [(o[-1],) for o in outlines]
+        shades = [self._shading(band, o[:-1]) if self.op.shading else [] for (band, _, _), o in zip(bands, outlines)]
+
+        ey = complex(self.ey[0], self.ey[1])
+
+        def place(side: _Templates, anchors: NDArray[np.intp] | slice, band: NDArray[np.int64]) -> NDArray[np.complex128]:
+            # points as complex numbers x + iy: one gather per point instead of two
+            y = twisted_y(pattern, band, pattern.alpha * side.xn[anchors], side.t[anchors])
+            return side.base[anchors] + (y + 1.0) * side.half_width[anchors] * ey
+
+        # per side: each shape's first band, everything placed by it at once; then the further bands
+        plans = []
+        for k, side in enumerate(self._sides):
+            mine = [(i, band, x0, x1) for i, (band, x0, x1) in enumerate(bands) if band.side == k]
+            if not mine or not side.templates:
+                plans.append(None)
                 continue
+            x0s = np.array([m[2] for m in mine])
+            x1s = np.array([m[3] for m in mine])
+            first = np.searchsorted(x1s, side.lo)            # the first band that ends past the shape's left
+            last = np.searchsorted(x0s, side.hi, side="right") - 1
+            shown = (first <= last) & (first < len(mine))
+            first_c = np.minimum(first, len(mine) - 1)
+            numbers = np.array([m[1].band for m in mine], dtype=np.int64)
+            counts = np.diff(side.anchor_starts)
+            rows = side.all_rows(place(side, slice(None), np.repeat(numbers[first_c], counts)))
+            crossing = shown & ((side.lo < x0s[first_c]) | (side.hi > x1s[first_c]))
+            # the further bands of shapes that reach past their first: all placed in one call
+            again = np.flatnonzero(crossing & (last > first))
+            reps = (last[again] - first[again]).astype(np.intp)
+            js = np.repeat(again, reps)
+            ms = (np.repeat(first[again] + 1, reps) + np.arange(int(reps.sum()))
+                  - np.repeat(np.cumsum(reps) - reps, reps)) if len(js) else js
+            more: list[tuple[int, int, NDArray[np.float64]]] = []
+            if len(js):
+                idx = _ranges(side.anchor_starts[js], side.anchor_starts[js + 1])
+                n_anchors = side.anchor_starts[js + 1] - side.anchor_starts[js]
+                extra_rows = side.some_rows(js, place(side, idx, np.repeat(numbers[ms], n_anchors)))
+                at = (np.cumsum(n_anchors) - n_anchors).tolist()
+                more = [(j, mine[m][0], side.points_in(extra_rows, j, a))
+                        for j, m, a in zip(js.tolist(), ms.tolist(), at, strict=True)]
+            plans.append((side, mine, first_c, shown, crossing, rows, more))
+        flat = self._flat
 
-            def place(p: NDArray[np.float64], b: int = band.band) -> NDArray[np.float64]:
-                x = p @ self.ex
-                lo, hi = self.section(x)
-                width = np.where(hi - lo > 1e-9, hi - lo, 1.0)
-                t = np.clip(2.0 * ((p @ self.ey) - lo) / width - 1.0, -1.0, 1.0)
-                xn = np.clip((x - self.x_lo) / self.length, 0.0, 1.0)
-                y, _ = art_to_twisted(pattern, b, xn, t)
-                across = lo + (y + 1.0) / 2.0 * (hi - lo)
-                return x[:, None] * self.ex + across[:, None] * self.ey
+        def build() -> tuple[Drawable, ...]:
+            numbers = [b.band for b, _, _ in bands]
+            # per band: (paint rank, side, drawable, its points, its clip); a band's shapes in paint order
+            per_band: list[list[tuple[int, _Templates, int, NDArray[np.float64], tuple[NDArray[np.float64], ...]]]] = \
+                [[] for _ in bands]
+            for plan in plans:
+                if plan is None:
+                    continue
+                side, mine, first_c, shown, crossing, rows, more = plan
+                home = [mine[m][0] for m in first_c.tolist()]
+                starts = side.anchor_starts.tolist()
+                sizes = side.sizes.tolist()
+                cross = crossing.tolist()
+                picks = side._picks
+                for j in np.flatnonzero(shown).tolist():
+                    i = home[j]
+                    a0 = 3 * starts[j]
+                    pts = rows[a0 + picks[j]] if j in picks else rows[a0:a0 + sizes[j]]
+                    per_band[i].append((j, side, j, pts, rings[i] if cross[j] else ()))
+                for j, i, pts in more:
+                    per_band[i].append((j, side, j, pts, rings[i]))
+            out = list(flat)
+            for i, entries in enumerate(per_band):
+                entries.sort(key=_first)
+                out += [derived(side.templates[j], side.ids(numbers[i])[j], pts, clip)
+                        for _, side, j, pts, clip in entries]
+                out += shades[i]
+            return tuple(out)
 
-            out += to_drawables(clipped, point_map=place, prefix=f"band-{band.band}/")
-            if op.shading:
-                out += self._shading(band)
-        return out
+        return build
 
-    def _shading(self, band: object) -> list[Drawable]:
+    def _band_rings(self, band: object, edges: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The parts of a band between successive fractions ``edges`` (E,) of its width, then the whole
+        band (between the first and the last edge), as rings in pixels (E, 2S, 2); a band alive at an end
+        of the twist goes on past it, as the end's state."""
+        b = band  # a twist.BandPolygon
+        xs, lower, upper = b.x, b.lower, b.upper  # type: ignore[attr-defined]
+        x_px = self.x_lo + xs * self.length
+        if xs[0] <= 1e-9:
+            x_px = np.concatenate([[self.s_lo], x_px])
+            lower, upper = np.concatenate([lower[:1], lower]), np.concatenate([upper[:1], upper])
+        if xs[-1] >= 1.0 - 1e-9:
+            x_px = np.concatenate([x_px, [self.s_hi]])
+            lower, upper = np.concatenate([lower, lower[-1:]]), np.concatenate([upper, upper[-1:]])
+        lo, hi = self.section(x_px)
+        ys = lower + edges[:, None] * (upper - lower)                      # (E, S)
+        ys = lo + (ys + 1.0) / 2.0 * (hi - lo)                             # across, in pixels
+        across = np.concatenate([np.concatenate([ys[:-1], ys[0:1]]),
+                                 np.concatenate([ys[1:], ys[-1:]])[:, ::-1]], axis=1)  # (E, 2S)
+        ring_x = np.concatenate([x_px, x_px[::-1]])
+        return ring_x[None, :, None] * self.ex + across[:, :, None] * self.ey
+
+    def _shading(self, band: object, strips: NDArray[np.float64]) -> list[Drawable]:
         """The bumped-normal shading of one band (`twofold.sheet.twist.shade_factor`) as translucent strips.
 
         twofold paints flat fills, so the band is cut across into `TWIST_SHADES` strips, each black at the
-        opacity that darkens its colours by the shading at its middle (averaged along the band).
+        opacity that darkens its colours by the shading at its middle (averaged along the band), clipped to
+        the sheet inside the strip.
         """
         from twofold.evaluate.curves import polyline_to_bezier
         from twofold.model.core import Style
         from twofold.sheet.twist import shade_factor
 
         b = band  # a twist.BandPolygon
-        xs, lower, upper = b.x, b.lower, b.upper  # type: ignore[attr-defined]
-        x_px = self.x_lo + xs * self.length
-        # past the twist's ends, the band as it is there
-        if xs[0] <= 1e-9:
-            x_px, lower, upper = np.r_[self.s_lo, x_px], np.r_[lower[0], lower], np.r_[upper[0], upper]
-        if xs[-1] >= 1.0 - 1e-9:
-            x_px, lower, upper = np.r_[x_px, self.s_hi], np.r_[lower, lower[-1]], np.r_[upper, upper[-1]]
-        lo, hi = self.section(x_px)
+        width = b.upper - b.lower  # type: ignore[attr-defined]
+        mids = 0.5 * (_SHADE_EDGES[:-1] + _SHADE_EDGES[1:])
+        dark = np.mean(1.0 - shade_factor(mids[:, None], width[None, :]), axis=1)
+        shown = np.flatnonzero(dark >= 0.02)
+        if not len(shown):
+            return []
+        rings = polyline_to_bezier(strips[shown], True)
         out: list[Drawable] = []
-        edges = np.linspace(0.0, 1.0, TWIST_SHADES + 1)
-        for k in range(TWIST_SHADES):
-            mid = 0.5 * (edges[k] + edges[k + 1])
-            dark = float(np.mean(1.0 - shade_factor(np.full(len(x_px), mid), upper - lower)))
-            if dark < 0.02:
-                continue
-            y0 = lower + edges[k] * (upper - lower)
-            y1 = lower + edges[k + 1] * (upper - lower)
-            ring_y = np.concatenate([y0, y1[::-1]])
-            ring_x = np.concatenate([x_px, x_px[::-1]])
-            lo_r, hi_r = np.concatenate([lo, lo[::-1]]), np.concatenate([hi, hi[::-1]])
-            across = lo_r + (ring_y + 1.0) / 2.0 * (hi_r - lo_r)
-            ring = ring_x[:, None] * self.ex + across[:, None] * self.ey
-            # the shading darkens the sheet only: not a notch in its outline, nor past its ends
-            shaded = shapely.Polygon(ring).buffer(0).intersection(self.inside)
-            for part in getattr(shaded, "geoms", [shaded]):
-                if part.geom_type != "Polygon" or part.area <= 1e-9:
-                    continue
-                xy = np.asarray(part.exterior.coords)[:-1]
-                out.append(Drawable(f"twist-shade-{b.band}-{k}-{len(out)}", polyline_to_bezier(xy, True), True,  # type: ignore[attr-defined]
-                                    Style(fill="#000000", stroke=None, stroke_width=0.0, opacity=dark), 0.0))
+        for r, k in enumerate(shown.tolist()):
+            level = round(float(dark[k]), 3)
+            style = self._shade_styles.get(level)
+            if style is None:
+                style = self._shade_styles[level] = Style(fill="#000000", stroke=None, stroke_width=0.0,
+                                                          opacity=level)
+            out.append(Drawable(f"twist-shade-{b.band}-{k}", rings[r], True,  # type: ignore[attr-defined]
+                                style, 0.0, clip=self._inside_clip, fill_rule="evenodd"))
         return out
+
+
+def _ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]:
+    """``starts[0]…ends[0]−1, starts[1]…ends[1]−1, …`` as one array."""
+    counts = ends - starts
+    if not len(counts):
+        return np.zeros(0, dtype=np.intp)
+    offsets = np.cumsum(counts) - counts
+    return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
+
+
+def _complex_points(z: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """Points x + iy as an (N, 2) float array (a view, no copy)."""
+    return z.view(np.float64).reshape(-1, 2)
+
+
+def _first(entry: tuple[object, ...]) -> object:
+    return entry[0]
+
+
+class _Templates:
+    """One side's art as drawables made once, for a twist: its Bézier control points are straight cubic
+    segments, so a frame places only the segments' ends (the anchors) and puts the two inner control
+    points of each segment at its thirds again. Each anchor's place in the strip (x along it, t across it
+    in [−1, 1]) is found once here; a frame only bends t by its band.
+
+    Placed anchors A (complex x + iy) and the step D to the next anchor of the same subpath make the
+    control points ``[A, A + D/3, A + 2D/3]`` per anchor, laid end to end: a closed drawable's points are
+    exactly its anchors' block of that array, an open one's the block less its last two entries. Only an
+    open drawable of several subpaths needs its rows picked out (`_picks`).
+    """
+
+    def __init__(self, node: ArtNode | None, plan: _TwistPlan) -> None:
+        self.templates = to_drawables(node) if node is not None else []
+        ex = plan.ex
+        n = len(self.templates)
+        sizes = np.array([len(d.points) for d in self.templates], dtype=np.intp)
+        self.sizes = sizes
+        row_starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+        points = np.concatenate([d.points for d in self.templates]) if n else np.zeros((0, 2))
+        anchor_rows, nxt, counts = [], [], []
+        self._picks: dict[int, NDArray[np.intp]] = {}
+        count = 0
+        for j, d in enumerate(self.templates):
+            cuts = [0, *d.subpaths, len(d.points)]
+            here = 0
+            picks = []
+            for lo_row, hi_row in zip(cuts[:-1], cuts[1:], strict=True):
+                m = hi_row - lo_row
+                k = m // 3 if d.closed else (m - 1) // 3 + 1  # anchors of the subpath
+                anchor_rows.append(row_starts[j] + lo_row + 3 * np.arange(k))
+                step = np.arange(1, k + 1) if d.closed or k == 1 else np.minimum(np.arange(1, k + 1), k - 1)
+                nxt.append(count + here + (step % k if d.closed else step))
+                picks.append(3 * here + np.arange(m))
+                here += k
+            if not d.closed and len(cuts) > 2:
+                self._picks[j] = np.concatenate(picks)
+            counts.append(here)
+            count += here
+        self.nxt = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.intp)
+        self.anchor_starts = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
+        anchor_points = points[np.concatenate(anchor_rows)] if anchor_rows else np.zeros((0, 2))
+        x = anchor_points @ ex
+        lo, hi = plan.section(x)
+        width = np.where(hi - lo > 1e-9, hi - lo, 1.0)
+        self.t = np.clip(2.0 * ((anchor_points @ plan.ey) - lo) / width - 1.0, -1.0, 1.0)
+        self.xn = np.clip((x - plan.x_lo) / plan.length, 0.0, 1.0)  # a frame's phase: its α times this
+        base = x[:, None] * ex + lo[:, None] * plan.ey
+        self.base = base[:, 0] + 1j * base[:, 1]
+        self.half_width = 0.5 * (hi - lo)
+        # how far each drawable reaches along the strip
+        along = points @ ex
+        self.lo = np.minimum.reduceat(along, row_starts[:-1]) if n else np.zeros(0)
+        self.hi = np.maximum.reduceat(along, row_starts[:-1]) if n else np.zeros(0)
+        self._ids: dict[int, list[str]] = {}
+
+    @staticmethod
+    def control_points(anchors: NDArray[np.complex128], nxt: NDArray[np.intp]) -> NDArray[np.float64]:
+        """(3A, 2): ``[A, A + D/3, A + 2D/3]`` per anchor, D the step to anchor ``nxt``."""
+        third = (anchors.take(nxt) - anchors) / 3.0
+        rows = np.empty((len(anchors), 3), dtype=np.complex128)
+        rows[:, 0] = anchors
+        np.add(anchors, third, out=rows[:, 1])
+        np.add(rows[:, 1], third, out=rows[:, 2])
+        return rows.reshape(-1).view(np.float64).reshape(-1, 2)
+
+    def all_rows(self, anchors: NDArray[np.complex128]) -> NDArray[np.float64]:
+        """The control points of every drawable, from every anchor placed."""
+        return self.control_points(anchors, self.nxt)
+
+    def some_rows(self, js: NDArray[np.intp], anchors: NDArray[np.complex128]) -> NDArray[np.float64]:
+        """The control points of the drawables ``js``, from their anchors placed (concatenated in order)."""
+        first, last = self.anchor_starts[js], self.anchor_starts[js + 1]
+        counts = last - first
+        shift = np.repeat(np.cumsum(counts) - counts - first, counts)
+        return self.control_points(anchors, self.nxt[_ranges(first, last)] + shift)
+
+    def points_in(self, rows: NDArray[np.float64], j: int, at: int) -> NDArray[np.float64]:
+        """Drawable ``j``'s control points in ``rows``, its anchors' block starting at anchor ``at``."""
+        picks = self._picks.get(j)
+        if picks is not None:
+            return rows[3 * at + picks]
+        return rows[3 * at:3 * at + self.sizes[j]]
+
+    def ids(self, band: int) -> list[str]:
+        """The ids of the drawables as shown in ``band``."""
+        ids = self._ids.get(band)
+        if ids is None:
+            ids = self._ids[band] = [f"band-{band}/{d.stroke_id}" for d in self.templates]
+        return ids
 
 
 _CACHE: dict[int, tuple[Sheet, SheetEvaluator]] = {}

@@ -392,7 +392,8 @@ def _loop_neighbours(sizes: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArr
 
 
 def _graded_points(
-    polygon: shapely.Polygon, rings: list[NDArray[np.float64]], boundary_step: float, interior_step: float
+    polygon: shapely.Polygon, rings: list[NDArray[np.float64]], boundary_step: float, interior_step: float,
+    radius: float | None = None,
 ) -> NDArray[np.float64]:
     """Interior points (P, 2) in rows parallel to the boundary, each row ``ROW_GROWTH`` times coarser
     than the one before, up to ``interior_step``.
@@ -413,6 +414,8 @@ def _graded_points(
         Its loops, the sheet on the left of each (outer loop positive, holes negative).
     boundary_step, interior_step : float
         The largest boundary edge and the spacing deep inside.
+    radius : float, optional
+        The radius of the largest circle inside (to within a boundary step); found when not given.
     """
     b = np.concatenate(rings)
     n_b = len(b)
@@ -435,7 +438,8 @@ def _graded_points(
 
     # rows down to the largest inscribed circle (found to within a boundary step; rows deeper than it
     # would only be made to be dropped)
-    radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=boundary_step).length)
+    if radius is None:
+        radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=boundary_step).length)
     max_depth = min(math.sqrt(polygon.area / math.pi), radius + 2.0 * boundary_step)
     n_rows = 0
     finest = float(local.min())
@@ -711,7 +715,10 @@ def triangulate(outline: shapely.Polygon, boundary_step: float, interior_step: f
     loops = [np.arange(s - n, s, dtype=np.int64) for s, n in zip(np.cumsum(sizes), sizes)]
     shape = shapely.Polygon(rings[0], rings[1:])
     shapely.prepare(shape)
-    interior = _graded_points(shape, rings, step, inner)
+    # the outline as given has few vertices: its inscribed circle is much cheaper to find than the
+    # resampled one's, and the same up to the dent
+    radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=step).length)
+    interior = _graded_points(shape, rings, step, inner, radius)
     points = np.concatenate([boundary_xy, interior])
     xy, tri = _constrained_delaunay(points, loops, np.zeros((0, 2), np.int64), shape)
     return SheetMesh(xy, tri, loops[0], tuple(loops[1:]))

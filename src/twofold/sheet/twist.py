@@ -601,16 +601,23 @@ def art_to_twisted(
         raise SheetError(f"twist: band {int(bs.max() if bs.max() >= p.n_bands else bs.min())} "
                          f"does not exist; this twist has bands 0 … {p.n_bands - 1}")
     _, phi = _phase(p, xs, "an art point")
-    t_in = ts if p.direction > 0 else -ts
-    j = bs - 1
-    lower, upper = _curve(p, j, phi), _curve(p, j + 1, phi)
-    lam = np.where(bs % 2 == FRONT, 0.5 * (t_in + 1.0), 0.5 * (1.0 - t_in))
-    y = lower + lam * (upper - lower)
-    if p.identity:
-        y = t_in.copy()
     ranges = band_x_ranges(p)
     inside = (xs >= ranges[bs, 0] - 1e-12) & (xs <= ranges[bs, 1] + 1e-12)
-    return (y if p.direction > 0 else -y), inside
+    return twisted_y(p, bs, phi, ts), inside
+
+
+def twisted_y(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.float64],
+              texture_y: NDArray[np.float64]) -> NDArray[np.float64]:
+    """`art_to_twisted`'s y without its checks: bands that exist, phases ``phi = αx`` with x in the twist
+    region, ``texture_y`` in [−1, 1] (for callers that checked them once, such as a compiled sheet)."""
+    if p.identity:
+        return texture_y.copy()
+    t_in = texture_y if p.direction > 0 else -texture_y
+    j = band - 1
+    lower, upper = _curve(p, j, phi), _curve(p, j + 1, phi)
+    lam = np.where(band % 2 == FRONT, 0.5 * (t_in + 1.0), 0.5 * (1.0 - t_in))
+    y = lower + lam * (upper - lower)
+    return y if p.direction > 0 else -y
 
 
 def shade(

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
@@ -35,9 +35,10 @@ from numpy.typing import NDArray
 
 from twofold.errors import SheetError
 from twofold.frame import Drawable, Frame, derived
+from twofold.model.core import Style
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
 from twofold.sheet.clip import RollingArt, clip_tree, densify, stroke_half_width, to_drawables
-from twofold.sheet.fold import FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
+from twofold.sheet.fold import BACK, FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
 
@@ -48,6 +49,8 @@ if TYPE_CHECKING:
 DEFAULT_STEP_FRACTION = 1.0 / 100.0
 #: the longest art segment before it is split for a curved map, in pixels
 MAX_SEGMENT_PX = 4.0
+#: how far a straight piece of art may stand off the twist's curves (pixels): sets how finely it is split
+TWIST_SAG_PX = 0.2
 #: samples along x of the silhouette's cross-section in a twist
 SECTION_SAMPLES = 257
 #: strips across a twisted band that draw its shading
@@ -298,10 +301,7 @@ class _TwistPlan:
 
     def __init__(self, op: Twist, silhouette: shapely.Geometry, front: Art, back: Art, where: str) -> None:
         self.op, self.where = op, where
-        self.front = front
-        # the twist's map is curved: long segments are split once here, not every frame
-        self.dense_front: ArtNode = densify(front.root, MAX_SEGMENT_PX)
-        self.dense_back: ArtNode = densify(back.root, MAX_SEGMENT_PX)
+        self.front, self.back = front, back
         self.pad = max(stroke_half_width(front.root), stroke_half_width(back.root))
         (a0, a1), (b0, b1) = op.lines
         axis = (a1 - a0) + (b1 - b0)
@@ -345,7 +345,7 @@ class _TwistPlan:
         self.strip = strip
         self.inside = inside
         self.outside = silhouette.difference(strip)
-        self._shade_styles: dict[float, object] = {}
+        self._shade_styles: dict[float, Style] = {}
 
     def _to_sheet(self, x: float, y: float) -> NDArray[np.float64]:
         return x * self.ex + y * self.ey
@@ -361,12 +361,26 @@ class _TwistPlan:
             flat = clip_tree(self.front.root, self.outside, stroke_outlines=True)
             if flat is not None:
                 self._flat = to_drawables(flat, prefix="flat/")
-        self._sides = tuple(_Templates(clip_tree(art, self.strip, max_segment=MAX_SEGMENT_PX, stroke_outlines=True,
-                                                 stroke_pad=self.pad), self)
-                            for art in (self.dense_front, self.dense_back))
+        # the twist's map is curved: long segments are split once here, not every frame
+        step = self.max_segment()
+        self._sides = tuple(_Templates(clip_tree(densify(art.root, step), self.strip, max_segment=step,
+                                                 stroke_outlines=True, stroke_pad=self.pad), self, side)
+                            for side, art in ((FRONT, self.front), (BACK, self.back)))
         # the shading darkens the sheet only: not a notch in its outline, nor past its ends
         self._inside_clip = tuple(np.asarray(r.coords)[:-1] for g in getattr(self.inside, "geoms", [self.inside])
                                   if g.geom_type == "Polygon" for r in (g.exterior, *g.interiors))
+
+    def max_segment(self) -> float:
+        """The longest straight piece of art that bends with the twist's curves to within
+        `TWIST_SAG_PX`: from the curves' sharpest bend at the largest amount keyed (the bands' edges are
+        cosines of the strip's half-height across), within [`MAX_SEGMENT_PX`/2, 4·`MAX_SEGMENT_PX`]."""
+        amounts = [abs(float(np.max(np.abs(np.asarray(k.value, dtype=np.float64))))) for k in self.op.amount.keys]
+        rate = self.op.alpha * max(amounts, default=1.0) * 1.25 / self.length  # rad per pixel, with a margin
+        half = 0.5 * float(np.max(self.hi - self.lo)) if len(self.lo) else 0.0
+        bend = half * rate * rate  # 1 / the smallest radius of curvature, per pixel
+        if bend <= 0.0:
+            return 4.0 * MAX_SEGMENT_PX
+        return float(np.clip(math.sqrt(8.0 * TWIST_SAG_PX / bend), 0.5 * MAX_SEGMENT_PX, 4.0 * MAX_SEGMENT_PX))
 
     def frame(self, amount: float) -> Callable[[], tuple[Drawable, ...]]:
         """The strip twisted by ``amount``: every art point placed now, the drawables made from them when
@@ -376,7 +390,7 @@ class _TwistPlan:
         side is placed by the band its left end lies in; a shape that reaches past that band's stretch is
         clipped to the band's outline, and placed again, clipped, by each further band it reaches.
         """
-        from twofold.sheet.twist import band_polygons, twist_pattern, twisted_y
+        from twofold.sheet.twist import band_polygons, between_curves, twist_pattern
 
         if not hasattr(self, "_sides"):
             self._prepare()
@@ -399,12 +413,17 @@ class _TwistPlan:
         ey = complex(self.ey[0], self.ey[1])
 
         def place(side: _Templates, anchors: NDArray[np.intp] | slice, band: NDArray[np.int64]) -> NDArray[np.complex128]:
-            # points as complex numbers x + iy: one gather per point instead of two
-            y = twisted_y(pattern, band, pattern.alpha * side.xn[anchors], side.t[anchors])
+            # points as complex numbers x + iy: one gather per point instead of two. A side's points are
+            # all in bands of its side, so how far across a band each lies is known beforehand
+            if pattern.identity:
+                y = side.t[anchors]
+            else:
+                lam = (side.lam if pattern.direction > 0 else side.lam_mirrored)[anchors]
+                y = between_curves(pattern, band, pattern.alpha * side.xn[anchors], lam)
             return side.base[anchors] + (y + 1.0) * side.half_width[anchors] * ey
 
         # per side: each shape's first band, everything placed by it at once; then the further bands
-        plans = []
+        plans: list[tuple[Any, ...] | None] = []
         for k, side in enumerate(self._sides):
             mine = [(i, band, x0, x1) for i, (band, x0, x1) in enumerate(bands) if band.side == k]
             if not mine or not side.templates:
@@ -497,7 +516,6 @@ class _TwistPlan:
         the sheet inside the strip.
         """
         from twofold.evaluate.curves import polyline_to_bezier
-        from twofold.model.core import Style
         from twofold.sheet.twist import shade_factor
 
         b = band  # a twist.BandPolygon
@@ -534,8 +552,8 @@ def _complex_points(z: NDArray[np.complex128]) -> NDArray[np.float64]:
     return z.view(np.float64).reshape(-1, 2)
 
 
-def _first(entry: tuple[object, ...]) -> object:
-    return entry[0]
+def _first(entry: tuple[Any, ...]) -> int:
+    return int(entry[0])
 
 
 class _Templates:
@@ -550,7 +568,7 @@ class _Templates:
     open drawable of several subpaths needs its rows picked out (`_picks`).
     """
 
-    def __init__(self, node: ArtNode | None, plan: _TwistPlan) -> None:
+    def __init__(self, node: ArtNode | None, plan: _TwistPlan, side: int) -> None:
         self.templates = to_drawables(node) if node is not None else []
         ex = plan.ex
         n = len(self.templates)
@@ -584,6 +602,9 @@ class _Templates:
         lo, hi = plan.section(x)
         width = np.where(hi - lo > 1e-9, hi - lo, 1.0)
         self.t = np.clip(2.0 * ((anchor_points @ plan.ey) - lo) / width - 1.0, -1.0, 1.0)
+        # the fraction of the way across a band of this side (`twist.twisted_y`), for either direction
+        front = 0.5 * (self.t + 1.0)
+        self.lam, self.lam_mirrored = (front, 1.0 - front) if side == FRONT else (1.0 - front, front)
         self.xn = np.clip((x - plan.x_lo) / plan.length, 0.0, 1.0)  # a frame's phase: its α times this
         base = x[:, None] * ex + lo[:, None] * plan.ey
         self.base = base[:, 0] + 1j * base[:, 1]

@@ -613,9 +613,27 @@ def twisted_y(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.float64]
     if p.identity:
         return texture_y.copy()
     t_in = texture_y if p.direction > 0 else -texture_y
-    j = band - 1
-    lower, upper = _curve(p, j, phi), _curve(p, j + 1, phi)
     lam = np.where(band % 2 == FRONT, 0.5 * (t_in + 1.0), 0.5 * (1.0 - t_in))
+    return between_curves(p, band, phi, lam)
+
+
+def between_curves(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.float64],
+                   lam: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``lower + λ·(upper − lower)``: the point at fraction ``lam`` of the way across ``band`` from its
+    lower curve, at phases ``phi``, mirrored for a negative amount. `_curve` for the band's two curves,
+    computed together (not for the identity pattern)."""
+    upper_arg = phi - band * p.beta
+    lower = np.cos(upper_arg + p.beta)
+    upper = np.cos(upper_arg)
+    # the first curve (the lower one of band 0) is flat at −1 until f_{−1} reaches its trough
+    first = band == 0
+    if first.any():
+        lower[first & (phi <= math.pi - p.beta)] = -1.0
+    if p.closed:
+        # the last curve: flat at +1 from the peak of f_{n+1}
+        last = p.last_lens + 1
+        upper[(band == last) & (phi >= last * p.beta)] = 1.0
+        lower[(band == last + 1) & (phi >= last * p.beta)] = 1.0
     y = lower + lam * (upper - lower)
     return y if p.direction > 0 else -y
 

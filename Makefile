@@ -32,6 +32,7 @@ bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/bench_skeleton.py
 	$(BIN)/python benchmarks/bench_sheet_arap.py
 	$(BIN)/python benchmarks/bench_sheet.py
+	$(BIN)/python benchmarks/bench_batch.py
 
 # the pictures in README.md, made by the tool itself from the bundled sample
 readme-images: $(VENV)/.installed

@@ -125,21 +125,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("turntable", help="render a full turn as GIF, MP4 or a folder of PNGs")
     t.add_argument("model", help="model file (.json) or the name of a bundled sample")
-    t.add_argument("-o", "--output", required=True, help="spin.gif, spin.mp4 or DIR/")
+    t.add_argument("-o", "--output", required=True, help="spin.gif, spin.mp4, spin.apng, spin.webm or DIR/")
     t.add_argument("--frames", type=_positive_int, default=72, help="frames in one turn (default: 72)")
     t.add_argument("--pitch", type=_pitch, default=10.0, help="degrees (default: 10)")
     t.add_argument("--time", type=_finite, default=0.0, help="animation time")
     t.add_argument("--fps", type=_positive_int, default=24, help="frames per second (default: 24)")
     t.add_argument("--size", type=_positive_int, default=512, help="pixels of the longer side (default: 512)")
     t.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
+    t.add_argument("--transparent", action="store_true",
+                    help="no background where the format has alpha (.apng, .webm, .gif, DIR/); .mp4 shows white")
 
     rs = sub.add_parser("render-scene", help="render a scene (objects and a camera keyframed in time)")
     rs.add_argument("scene", help="scene file (.json) or the name of a bundled scene")
-    rs.add_argument("-o", "--output", required=True, help="out.mp4, out.gif or DIR/; with --frame: out.svg or out.png")
+    rs.add_argument("-o", "--output", required=True,
+                    help="out.mp4, out.gif, out.apng, out.webm or DIR/; with --frame: out.svg or out.png")
     rs.add_argument("--fps", type=_positive_int, default=None, help="frames per second (default: the scene's)")
     rs.add_argument("--size", type=_positive_int, default=None, help="pixels of the longer side (default: the scene's)")
     rs.add_argument("--frame", type=int, default=None, metavar="N", help="render only frame N (from 0)")
     rs.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
+    rs.add_argument("--transparent", action="store_true",
+                    help="no background where the format has alpha (.apng, .webm, .gif, DIR/); .mp4 shows white")
 
     sh = sub.add_parser("views", help="a contact sheet of twelve views, as SVG or PNG")
     sh.add_argument("model", help="model file (.json) or the name of a bundled sample")
@@ -194,10 +199,12 @@ def build_parser() -> argparse.ArgumentParser:
     ed.add_argument("--no-browser", action="store_true", help="print the URL but don't open a browser")
     an = sub.add_parser("animate", help="render a double-sided sheet's animation as GIF, MP4 or a folder of PNGs")
     an.add_argument("sheet", help="the sheet file (.json), or the name of a bundled sheet (orange, card, …)")
-    an.add_argument("-o", "--output", required=True, help="out.gif, out.mp4 or DIR/")
+    an.add_argument("-o", "--output", required=True, help="out.gif, out.mp4, out.apng, out.webm or DIR/")
     an.add_argument("--fps", type=_positive_int, default=None, help="frames per second (default: the sheet's)")
     an.add_argument("--size", type=_positive_int, default=512, help="pixels of the longer side (default: 512)")
     an.add_argument("--no-progress", action="store_true", help="don't show a progress bar")
+    an.add_argument("--transparent", action="store_true",
+                    help="no background where the format has alpha (.apng, .webm, .gif, DIR/); .mp4 shows white")
 
     i = sub.add_parser("info", help="strokes, groups, key views, anchors and warnings of a model")
     i.add_argument("model", help="model file (.json) or the name of a bundled sample")
@@ -214,6 +221,11 @@ def build_parser() -> argparse.ArgumentParser:
     isv.add_argument("views", nargs="+", metavar="FILE@YAW,PITCH", help="an SVG file and the view it is drawn in")
     isv.add_argument("-o", "--output", required=True, help="the model file to write (.json)")
     isv.add_argument("--name", help="the model's name (default: the output file's name)")
+
+    from twofold.batch import add_batch_arguments
+
+    add_batch_arguments(sub.add_parser("batch", help="render many turntables, sprite sheets, scenes and sheets, in "
+                                       "parallel or on a Dask cluster"), _positive_int, _pitch)
 
     from twofold.export.commands import add_export_parsers
 
@@ -308,6 +320,8 @@ def _cmd_turntable(args: argparse.Namespace) -> int:
 
     animation_kind(args.output)  # an unknown kind fails before any work
     model = _load(args.model)
+    if not model.strokes:
+        raise TwofoldError(f"{args.model}: the model has no strokes: there is nothing to turn")
     seen: dict[str, float] = {}
 
     def noting_warnings(frames: Iterator[Frame]) -> Iterator[Frame]:
@@ -319,7 +333,8 @@ def _cmd_turntable(args: argparse.Namespace) -> int:
     frames = noting_warnings(turntable(model, frames=args.frames, pitch=args.pitch, time=args.time))
     with tqdm(total=args.frames, unit="frame", desc="turntable", disable=args.no_progress or None,
               file=sys.stderr) as bar:
-        write_animation(frames, args.output, fps=args.fps, size=args.size, progress=bar)
+        write_animation(frames, args.output, fps=args.fps, size=args.size, progress=bar,
+                        transparent=args.transparent)
     for w, yaw in seen.items():
         print(f"warning: from yaw {yaw:g}°: {w}", file=sys.stderr)
     print(f"wrote {args.output} ({args.frames} frames at pitch {args.pitch:g}°)")
@@ -353,7 +368,16 @@ def _cmd_render_scene(args: argparse.Namespace) -> int:
     animation_kind(args.output)  # an unknown kind fails before any work
     scene = load_scene(path)
     with tqdm(total=scene.frame_count(args.fps), unit="frame", desc="render-scene", disable=args.no_progress or None, file=sys.stderr) as bar:
-        n = write_scene(scene, args.output, fps=args.fps, size=args.size, progress=bar)
+        if args.transparent:  # write_scene's frames, without their background
+            from twofold.render.video import write_animation
+            from twofold.scene import canvas_size, render_scene_frames
+
+            cw, ch = canvas_size(scene, args.size)
+            rate = float(args.fps or scene.fps)
+            n = write_animation(render_scene_frames(scene, rate, (cw, ch)), args.output, fps=rate,
+                                size=max(cw, ch), progress=bar, transparent=True)
+        else:
+            n = write_scene(scene, args.output, fps=args.fps, size=args.size, progress=bar)
     print(f"wrote {args.output} ({n} frames)")
     return EXIT_OK
 
@@ -464,7 +488,8 @@ def _cmd_animate(args: argparse.Namespace) -> int:
         print(f"warning: {w}", file=sys.stderr)
     frames = (ev.frame(min(k / fps, ev.duration)) for k in range(count))
     with tqdm(total=count, unit="frame", desc="animate", disable=args.no_progress or None, file=sys.stderr) as bar:
-        write_animation(frames, args.output, fps=fps, size=args.size, progress=bar)
+        write_animation(frames, args.output, fps=fps, size=args.size, progress=bar,
+                        transparent=args.transparent)
     print(f"wrote {args.output} ({count} frames, {ev.duration:g} s)")
     return EXIT_OK
 
@@ -529,6 +554,12 @@ def _cmd_import(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from twofold.batch import run_command
+
+    return run_command(args)
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     from twofold.export.commands import run_export
 
@@ -538,7 +569,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
 COMMANDS = {"demo": _cmd_demo, "render": _cmd_render, "turntable": _cmd_turntable, "views": _cmd_views,
             "sheet": _cmd_sheet, "animate": _cmd_animate, "edit": _cmd_edit, "render-scene": _cmd_render_scene,
             "info": _cmd_info,
-            "validate": _cmd_validate, "import": _cmd_import, "export": _cmd_export}
+            "validate": _cmd_validate, "import": _cmd_import, "export": _cmd_export, "batch": _cmd_batch}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

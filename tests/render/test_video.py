@@ -46,8 +46,8 @@ def failing_after(k: int) -> Iterator[Frame]:
 def test_animation_kinds(tmp_path: Path) -> None:
     assert animation_kind("a.gif") == "gif" and animation_kind("a.MP4") == "mp4"
     assert animation_kind("frames/") == "png-folder" and animation_kind(tmp_path) == "png-folder"
-    with pytest.raises(RenderError, match=r"a\.webm: unknown animation kind '\.webm'; supported: \.gif, \.mp4"):
-        animation_kind("a.webm")
+    with pytest.raises(RenderError, match=r"a\.avi: unknown animation kind '\.avi'; supported: \.gif, \.mp4"):
+        animation_kind("a.avi")
 
 
 def test_gif_frames_durations_and_loop(tmp_path: Path) -> None:
@@ -111,7 +111,7 @@ def test_png_folder_keeps_transparency(tmp_path: Path) -> None:
         assert im.mode == "RGBA" and im.getpixel((0, 0))[3] == 0
 
 
-@pytest.mark.parametrize("name", ["a.webm", "a", "a.png"])
+@pytest.mark.parametrize("name", ["a.avi", "a", "a.png"])
 def test_unknown_extension_fails_before_rendering(tmp_path: Path, name: str) -> None:
     frames = Counter(moving_square(3))
     with pytest.raises(RenderError, match="supported: .gif, .mp4") as info:

@@ -326,8 +326,8 @@ def test_one_frame_to_png_and_svg(turning_scene: Scene, tmp_path: Path) -> None:
 
 
 def test_an_unknown_output_kind_fails_before_rendering(turning_scene: Scene, tmp_path: Path) -> None:
-    with pytest.raises(RenderError, match="unknown animation kind '.webm'"):
-        write_scene(turning_scene, tmp_path / "a.webm")
+    with pytest.raises(RenderError, match="unknown animation kind '.avi'"):
+        write_scene(turning_scene, tmp_path / "a.avi")
 
 
 def test_lines_of_varying_width_are_placed_and_scaled_with_their_object() -> None:

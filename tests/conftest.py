@@ -120,3 +120,28 @@ def small_model() -> Model:
                  canvas=Canvas(640.0, 480.0, None),
                  metadata=Metadata(name="small", author="tests", license="CC0", description="every field"),
                  shape_blend="linear")
+
+
+def _json_differences(a: object, b: object, path: str = "") -> list[str]:
+    """Where two JSON values differ, numbers compared to 1e-12 (relative): the last bits of a float
+    may change with the numerical libraries' versions."""
+    if isinstance(a, bool) or isinstance(b, bool) or not isinstance(a, (int, float)) or not isinstance(b, (int, float)):
+        if type(a) is not type(b):
+            return [f"{path or '/'}: {a!r} != {b!r}"]
+        if isinstance(a, dict) and isinstance(b, dict):
+            out = [f"{path}/{k}: only on one side" for k in sorted(set(a) ^ set(b))]
+            for k in sorted(set(a) & set(b)):
+                out += _json_differences(a[k], b[k], f"{path}/{k}")
+            return out
+        if isinstance(a, list) and isinstance(b, list):
+            if len(a) != len(b):
+                return [f"{path or '/'}: {len(a)} items != {len(b)}"]
+            return [d for i, (x, y) in enumerate(zip(a, b)) for d in _json_differences(x, y, f"{path}/{i}")]
+        return [] if a == b else [f"{path or '/'}: {a!r} != {b!r}"]
+    return [] if abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1.0) else [f"{path or '/'}: {a!r} != {b!r}"]
+
+
+@pytest.fixture
+def same_json() -> Callable[[object, object], list[str]]:
+    """``same_json(a, b)``: the JSON pointers where two documents differ (numbers to 1e-12), [] if none."""
+    return _json_differences

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Callable
 import json
 from pathlib import Path
 
@@ -38,13 +39,13 @@ def test_the_house_is_a_bundled_sample_of_ten_strokes_without_warnings(house: Mo
     assert {k.view for s in house.strokes for k in s.keys} == set(KEY_VIEWS)
 
 
-def test_the_sample_file_is_what_the_authoring_script_makes(house: Model) -> None:
+def test_the_sample_file_is_what_the_authoring_script_makes(house: Model, same_json: Callable[..., list[str]]) -> None:
     spec = importlib.util.spec_from_file_location("make_house", ROOT / "tools" / "make_house.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     made = json.loads(json.dumps(document_from_model(module.house_model())))
-    assert made == json.loads(sample_path("house").read_text())
+    assert same_json(made, json.loads(sample_path("house").read_text())) == []
 
 
 @pytest.mark.parametrize("view", KEY_VIEWS)

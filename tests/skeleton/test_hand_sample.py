@@ -9,6 +9,7 @@ palm side.
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Callable
 import json
 import math
 from pathlib import Path
@@ -117,9 +118,9 @@ def test_the_hand_is_a_bundled_sample_on_a_skeleton_of_sixteen_bones(hand: Model
     assert evaluator_for(hand).warnings == []
 
 
-def test_the_sample_file_is_what_the_authoring_script_makes(hand: Model) -> None:
+def test_the_sample_file_is_what_the_authoring_script_makes(hand: Model, same_json: Callable[..., list[str]]) -> None:
     made = json.loads(json.dumps(document_from_model(load_script().hand_model())))
-    assert made == json.loads(sample_path("hand").read_text())
+    assert same_json(made, json.loads(sample_path("hand").read_text())) == []
 
 
 def test_the_segments_are_subdivision_curves_drawn_in_several_views_of_their_bones(hand: Model) -> None:

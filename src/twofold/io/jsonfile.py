@@ -48,6 +48,7 @@ from twofold.model.core import (
     Region,
     Stroke,
     Style,
+    Timeline,
     VisibilityRule,
 )
 
@@ -424,9 +425,11 @@ def model_from_document(doc: dict[str, Any]) -> Model:
     frames = tuple(ExtremeFrame(float(f["yaw"]), float(f["pitch"]), tuple(f["order"]), f.get("part"))
                    for f in doc.get("extreme_frames", []))
     skeleton, animation = skeleton_from_document(doc)
+    tl = doc.get("timeline")
+    timeline = Timeline(int(tl["frames"]), float(tl.get("fps", 12.0))) if tl is not None else None
     return Model(tuple(strokes), groups, canvas, metadata, blend, constraints, hysteresis, frames,
                  ordering.get("source", "anchors"), interp.get("views", "delaunay"), cubic, skeleton, animation,
-                 overrides_from_document(doc))
+                 overrides_from_document(doc), timeline)
 
 
 def _num(v: float) -> float | int:
@@ -505,6 +508,8 @@ def document_from_model(model: Model) -> dict[str, Any]:
                            for f in model.extreme_frames],
         **({"skeleton": skeleton_to_document(model.skeleton, model.animation, model.bone_overrides)}
            if model.skeleton is not None else {}),
+        **({"timeline": {"frames": model.timeline.frames, "fps": _num(model.timeline.fps)}}
+           if model.timeline is not None else {}),
     }
 
 

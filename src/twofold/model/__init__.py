@@ -17,11 +17,12 @@ from twofold.model.core import (
     Region,
     Stroke,
     Style,
+    Timeline,
     VisibilityRule,
 )
 
 __all__ = [
     "ANCHOR_MODES", "CURVE_KINDS", "SHAPE_BLENDS", "Canvas", "DeriveSwitches", "ExtremeFrame", "Group", "KeyDrawing", "KochanekBartels",
-    "Metadata", "Model", "OverlapConstraint", "Region", "Stroke", "Style", "VisibilityRule",
+    "Metadata", "Model", "OverlapConstraint", "Region", "Stroke", "Style", "Timeline", "VisibilityRule",
     "DEFAULT_HYSTERESIS_PX",
 ]

@@ -276,6 +276,17 @@ class Metadata:
 
 
 @dataclass(frozen=True)
+class Timeline:
+    """The model's animation timeline as the artist set it: ``frames`` frames, frame i at time i.
+
+    Key drawings carry their time in frames; ``fps`` is the rate at which the timeline plays.
+    """
+
+    frames: int
+    fps: float = 12.0
+
+
+@dataclass(frozen=True)
 class Model:
     """A 2.5D cartoon model: strokes with key drawings, groups, canvas and metadata.
 
@@ -304,6 +315,8 @@ class Model:
     animation: SkeletonAnimation | None = None
     #: where bones coincide or cross: one bone's strokes in front of another's, in some views and times
     bone_overrides: tuple[BoneOrderOverride, ...] = ()
+    #: the animation timeline (number of frames, playback rate), or None where none was set
+    timeline: Timeline | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strokes", tuple(self.strokes))

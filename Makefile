@@ -49,6 +49,8 @@ readme-images: $(VENV)/.installed
 	$(BIN)/twofold animate ribbon -o docs/images/ribbon-twist.gif --fps 8 --size 300 --no-progress
 	$(BIN)/twofold animate bottle -o docs/images/bottle-roll.gif --fps 8 --size 200 --no-progress
 	$(BIN)/twofold render-scene house-flyby -o docs/images/house-flyby.gif --size 320 --fps 12 --no-progress
+	$(BIN)/twofold export sprites head -o build/readme/head-sprites.png --yaws 16 --pitches 0,30 --size 96
+	cp build/readme/head-sprites.png docs/images/head-sprites.png
 
 lint: $(VENV)/.installed-test
 	$(BIN)/python -m mypy src/twofold

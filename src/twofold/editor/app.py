@@ -50,6 +50,7 @@ from twofold.evaluate.pose import evaluator_for
 from twofold.evaluate.views import view_key
 from twofold.frame import Frame
 from twofold.io.jsonfile import document_from_model, parse_json
+from twofold.editor.media import media_routes
 from twofold.editor.session import (
     AUTOSAVE_DELAY_S,
     BadRequest,
@@ -60,6 +61,7 @@ from twofold.editor.session import (
     NotFound,
     PathRefused,
     SessionError,
+    check_boolean,
     folder_message,
     inside_folder,
     json_bool,
@@ -497,6 +499,17 @@ class _Api:
                 "keys": [{"yaw": k.yaw_deg, "pitch": k.pitch_deg, "time": k.time, "source": k.source,
                           "drawn_index": k.drawn_index} for k in keys]}
 
+    async def check_boolean(self, request: Request) -> Response:
+        body = await _read_json(request)
+        stroke, text = json_str(body, "stroke"), json_str(body, "expression")
+        return JSONResponse(await run_in_threadpool(self._check_boolean, stroke, text))
+
+    def _check_boolean(self, stroke: str, text: str) -> dict[str, Any]:
+        rev, doc, _ = self.session.current()
+        found = check_boolean(doc, stroke, text)
+        return {"revision": rev, "stroke": stroke, "ok": found.ok, "refers_to": found.refers_to,
+                "problems": [{"column": c, "message": m} for c, m in found.problems]}
+
     # -- files --
 
     def _protected(self, target: Path) -> bool:
@@ -556,46 +569,6 @@ class _Api:
                                                roll=job["roll"]), target, fps=job["fps"], size=job["size"])
         return {"revision": rev, "kind": kind, "bytes": target.stat().st_size, "frames": frames,
                 "warnings": warnings}
-
-    async def import_(self, request: Request) -> Response:
-        body = await _read_json(request)
-        kind = json_str(body, "kind")
-        folder = self.session.folder
-        if kind == "rivers":
-            source = _existing(inside_folder(folder, json_str(body, "path")), "/path")
-            job: Callable[[], Any] = lambda: _import_rivers(source)
-            label = f"import {source.name}"
-        elif kind == "svg":
-            views = body.get("views")
-            if not isinstance(views, list) or not views:
-                raise BadRequest("field 'views': expected [{\"path\", \"yaw\", \"pitch\"}, ...]",
-                                 [("/views", "expected a non-empty array")])
-            specs = []
-            for i, v in enumerate(views):
-                if not isinstance(v, dict):
-                    raise BadRequest(f"/views/{i}: expected an object", [(f"/views/{i}", "expected an object")])
-                specs.append((_existing(inside_folder(folder, v.get("path"), f"/views/{i}/path"), f"/views/{i}/path"),
-                              json_number(v, "yaw", where=f"/views/{i}"), json_number(v, "pitch", where=f"/views/{i}")))
-            name = json_str(body, "name", None)
-            job = lambda: _import_svg(specs, name)
-            label = f"import {', '.join(p.name for p, _, _ in specs)}"
-        else:
-            raise BadRequest(f"field 'kind': expected 'rivers' or 'svg', found {kind!r}", [("/kind", "unknown kind")])
-        base = body.get("base_revision")
-
-        def run() -> dict[str, Any]:
-            try:
-                result = job()
-            except FileFormatError as e:
-                raise InvalidDocument(folder_message(str(e), folder)) from None
-            model = result.model
-            # a plain JSON copy, detached from the model: documents are stored as the file holds them
-            doc = json.loads(json.dumps(document_from_model(model), allow_nan=False))
-            change = self.session.replace(base, doc, label)
-            return {**_change_json(change), "warnings": [folder_message(w, folder) for w in result.warnings],
-                    "resampled": list(result.resampled), "strokes": len(model.strokes)}
-
-        return JSONResponse(await run_in_threadpool(run))
 
     async def files(self, request: Request) -> Response:
         exts = {e.strip().lower().lstrip(".") for e in request.query_params.get("ext", "").split(",") if e.strip()}
@@ -731,9 +704,10 @@ def create_app(model_path: str | os.PathLike[str], token: str, *, max_body_bytes
         route("/api/pose", api.pose, "POST"),
         route("/api/control_points", api.control_points, "POST"),
         route("/api/keys", api.keys, "POST"),
+        route("/api/check_boolean", api.check_boolean, "POST"),
         route("/api/export", api.export, "POST"),
-        route("/api/import", api.import_, "POST"),
         route("/api/files", api.files, "GET"),
+        *media_routes(session, route),
         WebSocketRoute("/ws", api.websocket),
         Mount("/static", StaticFiles(directory=str(static)), name="static"),
     ]

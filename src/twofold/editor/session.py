@@ -60,9 +60,9 @@ from twofold.io.jsonfile import (
 from twofold.model.core import Model
 
 __all__ = [
-    "AUTOSAVE_DELAY_S", "UNDO_LIMIT", "BadRequest", "Change", "Conflict", "EditorSession", "InvalidDocument",
-    "NotFound", "NotLoaded", "PathRefused", "SessionError", "StaleRevision", "apply_ops", "backup_path",
-    "inside_folder", "new_document", "parse_pointer", "shared_with",
+    "AUTOSAVE_DELAY_S", "UNDO_LIMIT", "BadRequest", "BooleanCheck", "Change", "Conflict", "EditorSession",
+    "InvalidDocument", "NotFound", "NotLoaded", "PathRefused", "SessionError", "StaleRevision", "apply_ops", "backup_path",
+    "check_boolean", "inside_folder", "new_document", "parse_pointer", "shared_with",
 ]
 
 log = logging.getLogger("twofold.editor")
@@ -521,6 +521,74 @@ def _deform(doc: Any, op: dict[str, Any], where: str, validated: Callable[[Docum
         if s["id"] in selection:
             strokes[i] = {**s, "keys": fresh[i]["keys"]}
     return {**doc, "strokes": strokes}
+
+
+# --- Boolean expressions, checked while they are typed ----------------------------------------------------
+
+@dataclass(frozen=True)
+class BooleanCheck:
+    """What `check_boolean` finds: problems as (1-based column, message), and the strokes the names refer to."""
+
+    problems: list[tuple[int, str]]
+    refers_to: list[str]
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def check_boolean(doc: Document, stroke: str, text: str) -> BooleanCheck:
+    """Check ``text`` as the Boolean expression of stroke ``stroke`` of ``doc`` (not changed).
+
+    The library's own parser (`twofold.evaluate.boolean.parse_expression`) finds syntax errors with their
+    column; each name must refer to one stroke (`resolve_name`); and the expression, with the others of
+    the document, must form no cycle. Quick enough to run on every key press: nothing is compiled.
+    Raises `NotFound` for an unknown stroke id.
+    """
+    from twofold.evaluate.boolean import BooleanSyntaxError, names, parse_expression, resolve_name
+    from twofold.evaluate.graphs import find_cycle
+
+    strokes = doc.get("strokes", [])
+    ids = {s["id"]: i for i, s in enumerate(strokes)}
+    if stroke not in ids:
+        raise NotFound(f"no stroke has the id {stroke!r}", [("/stroke", f"no stroke has the id {stroke!r}")])
+    me = ids[stroke]
+    try:
+        tree = parse_expression(text)
+    except BooleanSyntaxError as e:
+        return BooleanCheck([(e.column, e.detail)], [])
+    by_name: dict[str, list[int]] = {}
+    for i, s in enumerate(strokes):
+        if isinstance(s.get("name"), str):
+            by_name.setdefault(s["name"], []).append(i)
+    problems: list[tuple[int, str]] = []
+    refers: list[int] = []
+    for n in names(tree):
+        hit = resolve_name(n.name, ids, by_name)
+        if isinstance(hit, str):
+            problems.append((n.column, hit))
+        elif hit not in refers:
+            refers.append(hit)
+    if problems:
+        return BooleanCheck(problems, [strokes[i]["id"] for i in refers])
+    # the uses of every other stroke's expression as the document has them (they were checked when committed)
+    uses: dict[int, list[tuple[int, int]]] = {me: [(j, me) for j in refers if j != me]}
+    for i, s in enumerate(strokes):
+        if i == me or not isinstance(s.get("boolean"), str):
+            continue
+        try:
+            other = parse_expression(s["boolean"])
+        except BooleanSyntaxError:
+            continue
+        for n in names(other):
+            hit = resolve_name(n.name, ids, by_name)
+            if not isinstance(hit, str) and hit != i:
+                uses.setdefault(i, []).append((hit, i))
+    loop = find_cycle(uses)
+    if loop:
+        chain = " -> ".join(repr(strokes[i]["id"]) for i in [*loop, loop[0]])
+        problems.append((1, f"Boolean expressions would form a cycle: {chain}"))
+    return BooleanCheck(problems, [strokes[i]["id"] for i in refers])
 
 
 # --- the session ----------------------------------------------------------------------------------------

@@ -48,3 +48,5 @@ export const ops = (baseRevision, label, list) =>
 export const undo = (baseRevision) => call("POST", "/api/undo", {base_revision: baseRevision});
 export const redo = (baseRevision) => call("POST", "/api/redo", {base_revision: baseRevision});
 export const save = () => call("POST", "/api/save", {force: false});
+export const checkBoolean = (stroke, expression) =>
+  call("POST", "/api/check_boolean", {stroke, expression});

@@ -6,9 +6,13 @@ import * as api from "./api.js";
 import {ApiError} from "./api.js";
 import {ViewGrid} from "./viewgrid.js";
 import {ctx} from "./context.js";
+import {strokeSwitches, StrokePanel} from "./strokepanel.js";
+import {PenTool} from "./pen.js";
+import {LassoTool} from "./lasso.js";
+import {timing} from "./timing.js";
 
 // modules of the page that add a panel or a tool; each uses only ./context.js and ./api.js
-const PANELS = [];
+const PANELS = ["regions", "timeline", "turntable", "exploded", "transfer"];
 
 const SVG_NS = "http://www.w3.org/2000/svg";
 const $ = (id) => document.getElementById(id);
@@ -20,7 +24,9 @@ const state = {
   model: null,          // the last GET /api/model answer
   revision: -1,         // the revision this tab's picture and edits are at
   view: {yaw: 0, pitch: 0, time: 0},
-  selected: null,       // the selected stroke's id
+  selected: null,       // the selected stroke's id (the one whose handles and style are shown)
+  chosen: [],           // every selected stroke's id (Shift/Ctrl+click adds one), the selected one too
+  tool: null,           // the canvas tool in use (the Bézier pen, the lasso), which takes the pointer
   handles: null,        // the /api/control_points answer for the selected stroke at the current view
   dragging: null,       // a handle drag in progress (kept local until release)
   drawing: null,        // a new stroke being drawn: {points: [[x, y] in canvas pixels], sharp: [bool]}
@@ -114,6 +120,8 @@ const loadModel = latest(async () => {
     problems.hidden = true;
   }
   if (state.selected !== null && strokeIndex(state.selected) < 0) state.selected = null;
+  state.chosen = state.chosen.filter((id) => strokeIndex(id) >= 0);
+  if (state.selected !== null && !state.chosen.includes(state.selected)) state.chosen.push(state.selected);
   renderStrokes();
   renderStatus();
   if (m.state !== "invalid") {
@@ -131,6 +139,7 @@ function renderStrokes() {
     li.dataset.stroke = s.id;
     const visible = s.visible !== false;
     li.classList.toggle("selected", s.id === state.selected);
+    li.classList.toggle("chosen", state.chosen.includes(s.id));
     li.classList.toggle("hidden", !visible);
     const box = document.createElement("input");
     box.type = "checkbox";
@@ -150,7 +159,8 @@ function renderStrokes() {
       tag.textContent = `mirror of ${s.mirror_of}`;
       li.append(tag);
     }
-    li.addEventListener("click", () => select(s.id));
+    li.append(strokeSwitches(s, i));
+    li.addEventListener("click", (e) => select(s.id, {toggle: e.shiftKey || e.ctrlKey || e.metaKey}));
     name.title = "double-click to rename";
     name.addEventListener("dblclick", (e) => {
       e.preventDefault();
@@ -169,11 +179,14 @@ function renderStrokes() {
 const showPose = latest(async () => {
   if (!editable()) return;
   const view = {...state.view};
+  const asked = performance.now();
   const res = await api.pose({...view, tab: state.tab});
+  const received = performance.now();
   // parsed as SVG, not set as HTML: the picture is inert markup
   const svg = new DOMParser().parseFromString(res.svg, "image/svg+xml").documentElement;
   if (svg.nodeName !== "svg") throw new Error("the server's picture is not SVG");
-  const picture = document.importNode(svg, true);
+  // moved into the page, not copied: a drag across the grid puts up dozens of pictures a second
+  const picture = document.adoptNode(svg);
   picture.id = "picture";
   picture.removeAttribute("width");
   picture.removeAttribute("height");
@@ -181,14 +194,18 @@ const showPose = latest(async () => {
   picture.dataset.pitch = view.pitch;
   picture.dataset.revision = res.revision;
   state.frame = {width: res.width, height: res.height};
-  picture.addEventListener("click", (e) => {
-    const path = e.target.closest?.("[data-stroke]");
-    select(path ? path.getAttribute("data-stroke") : null);
-  });
-  const handles = $("handles") ?? makeHandleLayer();
-  handles.setAttribute("viewBox", picture.getAttribute("viewBox") ?? `0 0 ${res.width} ${res.height}`);
-  $("canvas").replaceChildren(picture, handles);
+  const old = $("picture");
+  let handles = $("handles");
+  if (old && handles) {
+    old.replaceWith(picture);
+  } else {
+    handles = makeHandleLayer();
+    $("canvas").replaceChildren(picture, handles);
+  }
+  const box = picture.getAttribute("viewBox") ?? `0 0 ${res.width} ${res.height}`;
+  if (handles.getAttribute("viewBox") !== box) handles.setAttribute("viewBox", box);
   markSelected();
+  timing.pictureShown(asked, received);
   ctx.emit("pose", res);
   if (res.revision !== state.revision) loadModel();
 });
@@ -196,32 +213,70 @@ const showPose = latest(async () => {
 function makeHandleLayer() {
   const layer = document.createElementNS(SVG_NS, "svg");
   layer.id = "handles";
-  layer.addEventListener("pointerdown", startDrag);
-  layer.addEventListener("pointermove", moveDrag);
-  layer.addEventListener("pointerup", endDrag);
-  layer.addEventListener("pointercancel", () => { state.dragging = null; drawHandles(); });
+  // a tool in use (the pen, the lasso) takes the pointer; else handles are dragged
+  const route = (name, fallback) => (e) => {
+    if (state.tool) { state.tool[name]?.(e, canvasPoint(e)); return; }
+    fallback(e);
+  };
+  layer.addEventListener("pointerdown", route("pointerdown", startDrag));
+  layer.addEventListener("pointermove", route("pointermove", moveDrag));
+  layer.addEventListener("pointerup", route("pointerup", endDrag));
+  layer.addEventListener("pointercancel", route("pointercancel", () => { state.dragging = null; drawHandles(); }));
   layer.addEventListener("click", drawClick);
-  layer.addEventListener("dblclick", (e) => { if (state.drawing) { e.preventDefault(); finishDrawing(); } });
+  layer.addEventListener("dblclick", (e) => {
+    if (state.tool) state.tool.dblclick?.(e, canvasPoint(e));
+    else if (state.drawing) { e.preventDefault(); finishDrawing(); }
+  });
   return layer;
 }
 
 function markSelected() {
   for (const p of document.querySelectorAll("#picture [data-stroke]")) {
-    p.classList.toggle("selected", p.getAttribute("data-stroke") === state.selected);
+    p.classList.toggle("selected", state.chosen.includes(p.getAttribute("data-stroke")));
   }
 }
 
+// a click on a stroke of the picture selects it (Shift/Ctrl+click: adds it, or takes it out); on the
+// background: selects none. One listener for every picture the canvas shows.
+$("canvas").addEventListener("click", (e) => {
+  if (!e.target.closest?.("#picture")) return;
+  const path = e.target.closest("[data-stroke]");
+  const toggle = e.shiftKey || e.ctrlKey || e.metaKey;
+  if (path) select(path.getAttribute("data-stroke"), {toggle});
+  else if (!toggle) select(null);
+});
+
 // -- selection: its key views on the grid, its handles on the canvas --
 
-function select(id) {
-  if (id === state.selected) return;
-  state.selected = id;
-  state.handles = null;
-  for (const li of $("strokes").children) li.classList.toggle("selected", li.dataset.stroke === id);
+/**
+ * Select stroke ``id`` alone (null: none), or with ``toggle`` add it to the selection or take it out
+ * (Shift/Ctrl+click). The last one added is the selected stroke whose handles and style are shown.
+ */
+function select(id, {toggle = false} = {}) {
+  let chosen;
+  if (toggle && id !== null) {
+    chosen = state.chosen.includes(id) ? state.chosen.filter((c) => c !== id) : [...state.chosen, id];
+  } else {
+    chosen = id === null ? [] : [id];
+  }
+  const primary = chosen.includes(id) ? id : (chosen.at(-1) ?? null);
+  if (primary === state.selected && chosen.length === state.chosen.length &&
+      chosen.every((c) => state.chosen.includes(c))) return;
+  const moved = primary !== state.selected;
+  state.chosen = chosen;
+  state.selected = primary;
+  if (moved) state.handles = null;
+  for (const li of $("strokes").children) {
+    li.classList.toggle("selected", li.dataset.stroke === primary);
+    li.classList.toggle("chosen", chosen.includes(li.dataset.stroke));
+  }
   markSelected();
   drawHandles();
-  refreshSelection();
-  ctx.emit("select", id);
+  if (moved) {
+    refreshSelection();
+    ctx.emit("select", primary);
+  }
+  ctx.emit("chosen", chosen);
 }
 
 function refreshSelection() {
@@ -256,6 +311,7 @@ function describeSelection() {
   $("delete-stroke").disabled = !s;
   if (s && document.activeElement !== field) field.value = s.name ?? "";
   if (s) field.placeholder = s.id;
+  if (state.tool?.describe) { info.textContent = state.tool.describe(); return; }
   if (state.drawing) {
     const n = state.drawing.points.length;
     info.textContent = `Drawing a new ${$("draw-open").checked ? "open" : "closed"} stroke: ${n} handle` +
@@ -279,6 +335,7 @@ function drawHandles() {
   if (!layer) return;
   layer.replaceChildren();
   if (state.drawing) { drawDrawing(layer); return; }
+  if (state.tool) { state.tool.draw(layer); return; }
   const h = state.handles;
   // handles belong to the view they were fetched for; a mirror partner is edited through its source
   if (!h || h.stroke !== state.selected || h.mirror_of) return;
@@ -327,6 +384,7 @@ function moveDrag(e) {
   d.points = state.handles.points.map(([x, y], i) =>
     (d.whole || i === d.index ? [x + d.delta[0], y + d.delta[1]] : [x, y]));
   drawHandles();
+  timing.handleRedrawn(e.timeStamp);
 }
 
 async function endDrag() {
@@ -349,6 +407,7 @@ async function endDrag() {
 function startDrawing() {
   if (!editable()) { say("The file failed to load: fix it first (see the problems above).", "error"); return; }
   if (state.drawing) return;
+  setTool(null);
   state.drawing = {points: [], sharp: []};
   state.dragging = null;
   $("canvas").classList.add("drawing");
@@ -424,20 +483,50 @@ async function finishDrawing() {
     return;
   }
   if (!state.frame) { say("The canvas is not shown yet: try again.", "error"); return; }
+  const sharp = d.sharp.some(Boolean) ? [...d.sharp] : null;
+  const points = d.points;
+  stopDrawing();
+  await newStroke("spline", closed, points, sharp);
+}
+
+/**
+ * Add a stroke drawn in the current view: ``points`` in canvas pixels (the handle layer's units), ``sharp``
+ * the spline's corner flags or null. Selects it when it is added; false if the server refused it.
+ */
+async function newStroke(curve, closed, points, sharp = null) {
+  if (!state.frame) { say("The canvas is not shown yet: try again.", "error"); return false; }
   // canvas pixels to the view's screen space: the model origin is at the canvas centre (the canvas_offset
   // of /api/control_points), and the handle layer's viewBox is the canvas
   const [ox, oy] = [state.frame.width / 2, state.frame.height / 2];
   const round = (v) => Math.round(v * 100) / 100;
   const key = {yaw: state.view.yaw, pitch: state.view.pitch, time: state.view.time ?? 0,
-               points: d.points.map(([x, y]) => [round(x - ox), round(y - oy)])};
-  if (d.sharp.some(Boolean)) key.sharp = [...d.sharp];
+               points: points.map(([x, y]) => [round(x - ox), round(y - oy)])};
+  if (sharp) key.sharp = sharp;
   const id = freshId();
-  const stroke = {id, name: id, closed, curve: "spline",
-                  style: {fill: null, stroke: "#000000", width: 2}, keys: [key]};
-  stopDrawing();
+  const stroke = {id, name: id, closed, curve, style: {fill: null, stroke: "#000000", width: 2}, keys: [key]};
   const ok = await edit("add stroke", [{op: "add", path: "/strokes/-", value: stroke}],
                         "The new stroke was not added: ");
   if (ok) select(id);
+  return ok;
+}
+
+// -- canvas tools (the Bézier pen, the lasso): one at a time; while one is in use it takes the pointer --
+
+function setTool(tool) {
+  if (state.tool === tool) return;
+  const old = state.tool;
+  state.tool = null;
+  old?.stop?.();
+  if (tool && state.drawing) stopDrawing();
+  state.tool = tool;
+  $("canvas").classList.toggle("tool", !!tool);
+  for (const b of document.querySelectorAll("[data-tool]")) {
+    const on = !!tool && b.dataset.tool === tool.name;
+    b.classList.toggle("active", on);
+    b.setAttribute("aria-pressed", String(on));
+  }
+  tool?.start?.();
+  drawHandles();
 }
 
 // -- deleting and renaming the selected stroke --
@@ -527,6 +616,7 @@ const redo = () => change((rev) => api.redo(rev));
 // -- the view --
 
 function setView(view) {
+  timing.viewChanged();
   state.view = {...state.view, yaw: view.yaw, pitch: view.pitch};
   grid.setView(state.view);
   $("view-out").textContent = `yaw ${state.view.yaw}°, pitch ${state.view.pitch}°`;
@@ -565,6 +655,7 @@ document.addEventListener("keydown", (e) => {
   if ((tag === "INPUT" && e.target.type !== "checkbox") || tag === "SELECT" || tag === "TEXTAREA") return;
   const ctrl = e.ctrlKey || e.metaKey;
   const key = e.key.toLowerCase();
+  if (state.tool?.key?.(e)) { e.preventDefault(); return; }
   if (state.drawing && !ctrl && e.key === "Enter") { e.preventDefault(); finishDrawing(); }
   else if (state.drawing && !ctrl && e.key === "Escape") { e.preventDefault(); stopDrawing(); say("Drawing cancelled."); }
   else if (state.drawing && !ctrl && (e.key === "Backspace" || e.key === "Delete")) {
@@ -616,7 +707,25 @@ function connect() {
   });
 }
 
-Object.assign(ctx, {state, edit, change, setView, select, say, report, reload: loadModel, grid});
+Object.assign(ctx, {state, edit, change, setView, select, say, report, reload: loadModel, grid,
+                    newStroke, setTool, drawHandles, editable});
+
+const pen = new PenTool();
+const lasso = new LassoTool();
+const panel = new StrokePanel();
+$("pen").addEventListener("click", () => setTool(state.tool === pen ? null : pen));
+$("lasso").addEventListener("click", () => setTool(state.tool === lasso ? null : lasso));
+document.addEventListener("keydown", (e) => {
+  // the tools' and the stroke panel's keys; typing in a field is left alone
+  const tag = e.target?.tagName;
+  if ((tag === "INPUT" && e.target.type !== "checkbox") || tag === "SELECT" || tag === "TEXTAREA") return;
+  if (e.defaultPrevented || e.altKey) return;
+  const ctrl = e.ctrlKey || e.metaKey;
+  const key = e.key.toLowerCase();
+  if (!ctrl && key === "p") { e.preventDefault(); setTool(state.tool === pen ? null : pen); }
+  else if (!ctrl && key === "l") { e.preventDefault(); setTool(state.tool === lasso ? null : lasso); }
+  else if (ctrl && key === "g") { e.preventDefault(); (e.shiftKey ? panel.ungroup() : panel.group()); }
+});
 
 // the panels: each registers its listeners with ctx when imported (after ctx is filled in)
 await Promise.all(PANELS.map((name) => import(`./${name}.js`)));

@@ -11,6 +11,9 @@ _RUNNERS: dict[str, Callable[[argparse.Namespace], int]] = {}
 
 def add_export_parsers(formats: Any) -> None:
     """Add one subparser per export format to `formats` (an argparse subparsers action)."""
+    from twofold.export.web_commands import add_web_parsers
+
+    _RUNNERS.update(add_web_parsers(formats))
     from twofold.export.sprite_commands import add_sprites_parser
 
     _RUNNERS.update(add_sprites_parser(formats))

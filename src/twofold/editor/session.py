@@ -54,10 +54,11 @@ from twofold.io.jsonfile import (
     check_document,
     document_from_model,
     dumps,
+    checked_model_from_document,
     model_from_document,
     parse_json,
 )
-from twofold.model.core import Model
+from twofold.model.core import Model, Stroke
 
 __all__ = [
     "AUTOSAVE_DELAY_S", "UNDO_LIMIT", "BadRequest", "BooleanCheck", "Change", "Conflict", "EditorSession",
@@ -665,6 +666,7 @@ class EditorSession:
         self._save_lock = threading.Lock()
         self._listeners: list[Callable[[Event], None]] = []
         self._models: OrderedDict[int, tuple[Document, Model]] = OrderedDict()
+        self._strokes: dict[int, tuple[dict[str, Any], Stroke]] = {}
         self._past: list[tuple[Document, str | None]] = []
         self._future: list[tuple[Document, str | None]] = []
         self._revision = 0
@@ -775,7 +777,8 @@ class EditorSession:
             raise InvalidDocument(f"the document has {len(problems)} problem{'s' if len(problems) > 1 else ''}",
                                   problems)
         try:
-            model = model_from_document(doc)
+            # strokes the last documents share with this one are not built (nor compiled) again
+            model = checked_model_from_document(doc, self._known_stroke)
             evaluator_for(model)  # compiling finds what the schema cannot: rules of posing, bones
         except ModelError as e:
             raise InvalidDocument(str(e), e.problems or [("", str(e))]) from None
@@ -785,7 +788,15 @@ class EditorSession:
             self._models[key] = (doc, model)
             while len(self._models) > MODEL_CACHE_SIZE:
                 self._models.popitem(last=False)
+            # the strokes of the models kept, by their documents: the next version's unchanged ones
+            self._strokes = {id(sd): (sd, st) for d, m in self._models.values()
+                             for sd, st in zip(d.get("strokes", []), m.strokes, strict=False)}
         return model
+
+    def _known_stroke(self, stroke_doc: dict[str, Any]) -> Stroke | None:
+        """The stroke built from this very stroke document by a model kept, if any."""
+        hit = self._strokes.get(id(stroke_doc))
+        return hit[1] if hit is not None and hit[0] is stroke_doc else None
 
     # -- changing --
 

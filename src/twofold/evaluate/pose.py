@@ -72,6 +72,24 @@ def _time_lerp(times: NDArray[np.float64], t: float) -> tuple[int, int, float]:
     return lo, hi, float((t - times[lo]) / (times[hi] - times[lo]))
 
 
+#: the grouped keys of strokes already compiled, by the stroke object and the time layers (strokes are
+#: immutable, and an edit makes new strokes only for what it changes): never changed once made
+_STROKE_KEYS: dict[int, tuple[weakref.ref[Stroke], bytes, StrokeKeys]] = {}
+
+
+def stroke_keys(stroke: Stroke, layers: NDArray[np.float64]) -> StrokeKeys:
+    """`StrokeKeys` of ``stroke`` at ``layers``, made once per stroke object and layers."""
+    tag = layers.tobytes()
+    hit = _STROKE_KEYS.get(id(stroke))
+    if hit is not None and hit[0]() is stroke and hit[1] == tag:
+        return hit[2]
+    made = StrokeKeys(stroke, layers)
+    if hit is None or hit[0]() is not stroke:
+        weakref.finalize(stroke, _STROKE_KEYS.pop, id(stroke), None)
+    _STROKE_KEYS[id(stroke)] = (weakref.ref(stroke), tag, made)
+    return made
+
+
 class StrokeKeys:
     """The keys of one stroke grouped by view, with their shapes per global time layer."""
 
@@ -128,7 +146,7 @@ class Evaluator:
         self.n_strokes = len(strokes)
         times = sorted({float(k.time) for s in strokes for k in s.keys}) or [0.0]
         self.layers = np.array(times)
-        sk = [StrokeKeys(s, self.layers) for s in strokes]
+        sk = [stroke_keys(s, self.layers) for s in strokes]
         self.stroke_keys = sk
         n_l = len(self.layers)
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import weakref
+from collections import OrderedDict
 from collections.abc import Callable
 from functools import lru_cache
 from importlib import resources
@@ -118,9 +120,19 @@ def read_document(path: str | os.PathLike[str]) -> Any:
 
 @lru_cache(maxsize=1)
 def schema() -> dict[str, Any]:
-    """The JSON Schema of version 1 of the format, as shipped in the package."""
-    text = resources.files("twofold.io").joinpath("schema", SCHEMA_FILE).read_text("utf-8")
-    return json.loads(text)
+    """The JSON Schema of version 1 of the format, as shipped in the package (a copy of its own)."""
+    return json.loads(_schema_text())
+
+
+@lru_cache(maxsize=1)
+def _schema_text() -> str:
+    return resources.files("twofold.io").joinpath("schema", SCHEMA_FILE).read_text("utf-8")
+
+
+@lru_cache(maxsize=1)
+def _checking_schema() -> dict[str, Any]:
+    """`schema`, read once, for checking (never changed)."""
+    return schema()
 
 
 def describe(value: Any) -> str:
@@ -375,16 +387,75 @@ def check_document(doc: Any) -> list[Problem]:
     header = header_problems(doc, FORMAT, VERSION, "model")
     if header:
         return header
-    problems = schema_problems(doc, schema())
+    strokes = doc.get("strokes")
+    if isinstance(strokes, list) and all(isinstance(st, dict) for st in strokes):
+        # each stroke on its own, remembered by its object: a document that shares unchanged strokes
+        # with an earlier one (an editor's next version) has only its changed ones checked again
+        problems = schema_problems({**doc, "strokes": []}, _checking_schema())
+        for i, st in enumerate(strokes):
+            problems += [(f"/strokes/{i}{ptr}", msg) for ptr, msg in _stroke_schema_problems(st)]
+        problems.sort(key=lambda p: p[0].split("/"))
+    else:
+        problems = schema_problems(doc, _checking_schema())
     if problems:
         return problems
     return _semantic_problems(doc)
 
 
-def model_from_document(doc: dict[str, Any]) -> Model:
-    """Build a `Model` from a document that `check_document` accepts."""
+#: schema problems of stroke objects seen, by id (the object is kept, so the id stays its own)
+_STROKE_PROBLEMS: OrderedDict[int, tuple[dict[str, Any], list[Problem]]] = OrderedDict()
+_STROKE_CACHE_SIZE = 4096
+
+
+def _stroke_schema_problems(stroke: dict[str, Any]) -> list[Problem]:
+    """The schema problems of one stroke object, pointers relative to it. Documents are not changed in
+    place once checked (an edit makes new objects for what it changes), so the answer is kept."""
+    hit = _STROKE_PROBLEMS.get(id(stroke))
+    if hit is not None and hit[0] is stroke:
+        _STROKE_PROBLEMS.move_to_end(id(stroke))
+        return hit[1]
+    problems = schema_problems(stroke, _stroke_schema())
+    _STROKE_PROBLEMS[id(stroke)] = (stroke, problems)
+    while len(_STROKE_PROBLEMS) > _STROKE_CACHE_SIZE:
+        _STROKE_PROBLEMS.popitem(last=False)
+    return problems
+
+
+@lru_cache(maxsize=1)
+def _stroke_schema() -> dict[str, Any]:
+    full = _checking_schema()
+    return {"$schema": full.get("$schema"), "$ref": "#/$defs/stroke", "$defs": full["$defs"]}
+
+
+#: models whose documents `check_document` accepted (by id, while they live): `check_model` need not
+#: write them out and check them again when they are compiled
+_CHECKED: dict[int, weakref.ref[Model]] = {}
+
+
+def checked_model_from_document(doc: dict[str, Any], reuse: Callable[[dict[str, Any]], Stroke | None] | None = None,
+                                ) -> Model:
+    """`model_from_document` of a document that `check_document` has just accepted, remembered as checked.
+
+    ``reuse(stroke_doc)`` may give the `Stroke` an earlier model built from that very stroke object (an
+    editor shares unchanged parts between versions of a document): the stroke is then not built again,
+    and what was compiled for it is reused (`twofold.evaluate.derived.effective_keys`).
+    """
+    model = model_from_document(doc, reuse)
+    _CHECKED[id(model)] = weakref.ref(model)
+    weakref.finalize(model, _CHECKED.pop, id(model), None)
+    return model
+
+
+def model_from_document(doc: dict[str, Any], reuse: Callable[[dict[str, Any]], Stroke | None] | None = None,
+                        ) -> Model:
+    """Build a `Model` from a document that `check_document` accepts (``reuse``: see
+    `checked_model_from_document`)."""
     strokes = []
     for s in doc.get("strokes", []):
+        again = reuse(s) if reuse is not None else None
+        if again is not None:
+            strokes.append(again)
+            continue
         st = s.get("style", {})
         style = Style(fill=st.get("fill"), stroke=st.get("stroke", "#000000"),
                       stroke_width=float(st.get("width", 2.0)), opacity=float(st.get("opacity", 1.0)),
@@ -584,6 +655,9 @@ def model_problems(model: Model) -> list[Problem]:
 
 def check_model(model: Model) -> None:
     """Raise `ModelError` naming every problem of ``model``; return quietly when it is valid."""
+    hit = _CHECKED.get(id(model))
+    if hit is not None and hit() is model:
+        return
     problems = model_problems(model)
     if problems:
         # a model built in code has no file to look at: say which stroke each pointer is

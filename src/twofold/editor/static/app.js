@@ -728,7 +728,8 @@ document.addEventListener("keydown", (e) => {
 });
 
 // the panels: each registers its listeners with ctx when imported (after ctx is filled in)
-await Promise.all(PANELS.map((name) => import(`./${name}.js`)));
+// one after another, so that their panels always come in this order
+for (const name of PANELS) await import(`./${name}.js`);
 
 connect();
 loadModel();

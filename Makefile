@@ -51,6 +51,8 @@ readme-images: $(VENV)/.installed
 	$(BIN)/twofold render-scene house-flyby -o docs/images/house-flyby.gif --size 320 --fps 12 --no-progress
 	$(BIN)/twofold export sprites head -o build/readme/head-sprites.png --yaws 16 --pitches 0,30 --size 96
 	cp build/readme/head-sprites.png docs/images/head-sprites.png
+	$(BIN)/twofold turntable rocket -o build/readme/rocket.apng --transparent --size 160 --frames 24 --fps 12 --no-progress
+	cp build/readme/rocket.apng docs/images/rocket-turntable-apng.png
 
 lint: $(VENV)/.installed-test
 	$(BIN)/python -m mypy src/twofold

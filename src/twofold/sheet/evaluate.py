@@ -44,6 +44,7 @@ from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
 
 if TYPE_CHECKING:
     from twofold.scene.keyframes import Track, TrackCurve
+    from twofold.sheet.twist import BandPolygon
 
 #: boundary mesh step when the sheet gives none, as a fraction of the silhouette's perimeter
 DEFAULT_STEP_FRACTION = 1.0 / 100.0
@@ -406,9 +407,10 @@ class _TwistPlan:
             x1 = self.s_hi if band.x[-1] >= 1.0 - 1e-9 else x1
             bands.append((band, x0, x1))
         # each band's shading strips and (last) its outline, the clip of its shapes that reach past it
-        outlines = [self._band_rings(band, _SHADE_EDGES) for band, _, _ in bands]
+        outlines = self._band_rings([band for band, _, _ in bands], _SHADE_EDGES)
         rings = [(o[-1],) for o in outlines]
-        shades = [self._shading(band, o[:-1]) if self.op.shading else [] for (band, _, _), o in zip(bands, outlines)]
+        shades = self._shading([band for band, _, _ in bands], outlines[:, :-1]) if self.op.shading \
+            else [[] for _ in bands]
 
         ey = complex(self.ey[0], self.ey[1])
 
@@ -487,54 +489,57 @@ class _TwistPlan:
 
         return build
 
-    def _band_rings(self, band: object, edges: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The parts of a band between successive fractions ``edges`` (E,) of its width, then the whole
-        band (between the first and the last edge), as rings in pixels (E, 2S, 2); a band alive at an end
-        of the twist goes on past it, as the end's state."""
-        b = band  # a twist.BandPolygon
-        xs, lower, upper = b.x, b.lower, b.upper  # type: ignore[attr-defined]
+    def _band_rings(self, bands: list[BandPolygon], edges: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The parts of each band between successive fractions ``edges`` (E,) of its width, then the whole
+        band (between the first and the last edge), as rings in pixels (B, E, 2S + 4, 2); a band alive at
+        an end of the twist goes on past it, as the end's state (elsewhere its end is a point twice)."""
+        if not bands:
+            return np.zeros((0, len(edges), 0, 2))
+        xs = np.stack([b.x for b in bands])                                 # (B, S)
+        lower = np.stack([b.lower for b in bands])
+        upper = np.stack([b.upper for b in bands])
         x_px = self.x_lo + xs * self.length
-        if xs[0] <= 1e-9:
-            x_px = np.concatenate([[self.s_lo], x_px])
-            lower, upper = np.concatenate([lower[:1], lower]), np.concatenate([upper[:1], upper])
-        if xs[-1] >= 1.0 - 1e-9:
-            x_px = np.concatenate([x_px, [self.s_hi]])
-            lower, upper = np.concatenate([lower, lower[-1:]]), np.concatenate([upper, upper[-1:]])
+        x_px = np.concatenate([np.where(xs[:, :1] <= 1e-9, self.s_lo, x_px[:, :1]), x_px,
+                               np.where(xs[:, -1:] >= 1.0 - 1e-9, self.s_hi, x_px[:, -1:])], axis=1)
+        lower = np.concatenate([lower[:, :1], lower, lower[:, -1:]], axis=1)  # (B, S + 2)
+        upper = np.concatenate([upper[:, :1], upper, upper[:, -1:]], axis=1)
         lo, hi = self.section(x_px)
-        ys = lower + edges[:, None] * (upper - lower)                      # (E, S)
-        ys = lo + (ys + 1.0) / 2.0 * (hi - lo)                             # across, in pixels
-        across = np.concatenate([np.concatenate([ys[:-1], ys[0:1]]),
-                                 np.concatenate([ys[1:], ys[-1:]])[:, ::-1]], axis=1)  # (E, 2S)
-        ring_x = np.concatenate([x_px, x_px[::-1]])
-        return ring_x[None, :, None] * self.ex + across[:, :, None] * self.ey
+        ys = lower[:, None] + edges[None, :, None] * (upper - lower)[:, None]  # (B, E, S + 2)
+        ys = lo[:, None] + (ys + 1.0) / 2.0 * (hi - lo)[:, None]               # across, in pixels
+        first = np.concatenate([ys[:, :-1], ys[:, :1]], axis=1)              # (B, E, S + 2): lower sides
+        second = np.concatenate([ys[:, 1:], ys[:, -1:]], axis=1)[:, :, ::-1]  # upper sides, backwards
+        across = np.concatenate([first, second], axis=2)                     # (B, E, 2S + 4)
+        ring_x = np.concatenate([x_px, x_px[:, ::-1]], axis=1)               # (B, 2S + 4)
+        return ring_x[:, None, :, None] * self.ex + across[..., None] * self.ey
 
-    def _shading(self, band: object, strips: NDArray[np.float64]) -> list[Drawable]:
-        """The bumped-normal shading of one band (`twofold.sheet.twist.shade_factor`) as translucent strips.
+    def _shading(self, bands: list[BandPolygon], strips: NDArray[np.float64]) -> list[list[Drawable]]:
+        """The bumped-normal shading of each band (`twofold.sheet.twist.shade_factor`) as translucent strips.
 
-        twofold paints flat fills, so the band is cut across into `TWIST_SHADES` strips, each black at the
-        opacity that darkens its colours by the shading at its middle (averaged along the band), clipped to
-        the sheet inside the strip.
+        twofold paints flat fills, so a band is cut across into `TWIST_SHADES` strips (``strips``: their
+        rings, (B, TWIST_SHADES, K, 2)), each black at the opacity that darkens its colours by the shading
+        at its middle (averaged along the band), clipped to the sheet inside the strip.
         """
         from twofold.evaluate.curves import polyline_to_bezier
         from twofold.sheet.twist import shade_factor
 
-        b = band  # a twist.BandPolygon
-        width = b.upper - b.lower  # type: ignore[attr-defined]
-        mids = 0.5 * (_SHADE_EDGES[:-1] + _SHADE_EDGES[1:])
-        dark = np.mean(1.0 - shade_factor(mids[:, None], width[None, :]), axis=1)
-        shown = np.flatnonzero(dark >= 0.02)
-        if not len(shown):
+        if not bands:
             return []
+        width = np.stack([b.upper - b.lower for b in bands])                # (B, S)
+        mids = 0.5 * (_SHADE_EDGES[:-1] + _SHADE_EDGES[1:])
+        dark = np.mean(1.0 - shade_factor(mids[None, :, None], width[:, None, :]), axis=2)  # (B, TWIST_SHADES)
+        shown = dark >= 0.02
+        out: list[list[Drawable]] = [[] for _ in bands]
+        if not shown.any():
+            return out
         rings = polyline_to_bezier(strips[shown], True)
-        out: list[Drawable] = []
-        for r, k in enumerate(shown.tolist()):
-            level = round(float(dark[k]), 3)
+        for r, (i, k) in enumerate(np.argwhere(shown).tolist()):
+            level = round(float(dark[i, k]), 3)
             style = self._shade_styles.get(level)
             if style is None:
                 style = self._shade_styles[level] = Style(fill="#000000", stroke=None, stroke_width=0.0,
                                                           opacity=level)
-            out.append(Drawable(f"twist-shade-{b.band}-{k}", rings[r], True,  # type: ignore[attr-defined]
-                                style, 0.0, clip=self._inside_clip, fill_rule="evenodd"))
+            out[i].append(Drawable(f"twist-shade-{bands[i].band}-{k}", rings[r], True, style, 0.0,
+                                   clip=self._inside_clip, fill_rule="evenodd"))
         return out
 
 

@@ -13,7 +13,7 @@ import pytest
 from twofold.errors import FileFormatError
 from twofold.io.jsonfile import load, model_problems, save
 from twofold.io.rivers import WHOLE_VIEW_SPACE, RiversImport, import_rivers
-from twofold.model.core import Model, Stroke
+from twofold.model.core import Model, Stroke, Timeline
 
 FIXTURES = Path(__file__).parent / "fixtures" / "rivers"
 ALIEN = Path(os.environ.get("TWOFOLD_SHARED", Path(__file__).resolve().parents[3] / "shared")) / "rivers" / "alien.xml"
@@ -50,6 +50,18 @@ def test_grid_steps_become_degrees(two_billboards: RiversImport) -> None:
     m = two_billboards.model
     assert views(m.stroke("ball"))[:3] == [(0, 0, 0), (90, 0, 0), (0, -90, 0)]
     assert views(m.stroke("hat")) == [(-90, 45, 0), (180, 90, 0)]
+
+
+def test_num_frames_becomes_the_timeline_long_enough_for_the_last_key(two_billboards: RiversImport) -> None:
+    # numFrames 10, keys at frames 0 and 5
+    assert two_billboards.model.timeline == Timeline(10)
+    assert import_rivers(FIXTURES / "references.xml").model.timeline is not None
+
+
+@pytest.mark.skipif(not ALIEN.exists(), reason="the alien model is read from the shared folder")
+def test_the_alien_timeline_holds_its_last_key_at_frame_numframes() -> None:
+    # numFrames 19 and keys at frames 0, 9 and 19: frames 0 … 19
+    assert import_rivers(ALIEN).model.timeline == Timeline(20)
 
 
 def test_handles_are_pixels_as_drawn(two_billboards: RiversImport) -> None:

@@ -41,8 +41,8 @@ Not carried over, each with a warning when the file has it: ``mirrorBottomToTop`
 view that twofold does not derive (a key at pitch p giving one at −p mirrored in y: twofold's ``reverse``
 and ``poles`` give the same at the poles, nothing between), ``hysteresisBlocks`` and ``hints`` (meaning
 unknown), spline ``mirroring`` other than ``None``, tracing guides (``guide3DModel``, ``guideImages``).
-``numFrames`` (the timeline's length) and ``SerializationEdgesGenerated`` (a cache) carry nothing a
-model keeps. Any other element or attribute is a warning naming its path
+``numFrames`` becomes the model's ``timeline`` (long enough for the last key); ``SerializationEdgesGenerated``
+(a cache) carries nothing a model keeps. Any other element or attribute is a warning naming its path
 (``/Cartoon03SaveData/billboards/BillboardData[3]/strokes/StrokeData[1]/foo``); references to strokes
 that do not exist (constraints, Booleans, ``sameZOrder``) are warnings and the reference is dropped.
 
@@ -83,6 +83,7 @@ from twofold.model.core import (
     Region,
     Stroke,
     Style,
+    Timeline,
     VisibilityRule,
 )
 
@@ -472,12 +473,24 @@ class _Importer(_Reader):
                      description=f"imported from the Rivers et al. (2010) designer file {filename}"),
             constraints=tuple(constraints),
         )
-        model = replace(model, canvas=self.canvas(model))
+        model = replace(model, canvas=self.canvas(model), timeline=self.timeline(model, root_path))
         problems = model_problems(model)
         if problems:  # a rule this importer does not yet know it can break: say so rather than hand it on
             raise FileFormatError(f"{self.source}: the imported model breaks twofold's rules:\n"
                                   + "\n".join(f"  {ptr}: {msg}" for ptr, msg in problems))
         return RiversImport(model, tuple(self.warnings), tuple(resampled))
+
+    def timeline(self, model: Model, root_path: str) -> Timeline | None:
+        """``numFrames`` as the timeline's length, made long enough to hold the last key (the designer's
+        own files have keys at frame ``numFrames``, so its frames run 0 … numFrames)."""
+        if self.root.find("numFrames") is None:
+            return None
+        n = self.integer(self.root, "numFrames", root_path)
+        if n < 1:
+            self.warn(f"{root_path}/numFrames", f"{n} frames: no timeline is kept")
+            return None
+        last = max((k.time for s in model.strokes for k in s.keys), default=0.0)
+        return Timeline(max(n, int(math.floor(last)) + 1))
 
     def break_cycles(self, strokes: list[Stroke], raws: list[_RawStroke]) -> list[Stroke]:
         """Booleans and sameZOrder that refer round in a circle: the last stroke of each cycle lets go."""

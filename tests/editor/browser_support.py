@@ -92,3 +92,18 @@ def canvas_mapping(pg: object) -> tuple[float, float, float, float, float]:
     left = box["x"] + (box["width"] - scale * vb[2]) / 2 - scale * vb[0]
     top = box["y"] + (box["height"] - scale * vb[3]) / 2 - scale * vb[1]
     return scale, left, top, vb[2], vb[3]
+
+
+def drag_handle(pg: object, index: int, step: tuple[float, float], moves: int = 5, before_release=None) -> None:  # noqa: ANN001
+    """Press on handle ``index`` of the selected stroke, move ``moves`` times by ``step`` pixels, release
+    (calling ``before_release()`` first, e.g. for a screenshot mid-drag)."""
+    box = pg.locator(f'#handles .handle[data-index="{index}"]').bounding_box()  # type: ignore[attr-defined]
+    hx, hy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    mouse = pg.mouse  # type: ignore[attr-defined]
+    mouse.move(hx, hy)
+    mouse.down()
+    for i in range(1, moves + 1):
+        mouse.move(hx + step[0] * i, hy + step[1] * i)
+    if before_release is not None:
+        before_release()
+    mouse.up()

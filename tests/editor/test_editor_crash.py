@@ -24,7 +24,7 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, VIEWPORT, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
+from browser_support import SHOTS, VIEWPORT, browser, canvas_mapping, drag_handle, on_disk, page, server, wait_until  # noqa: F401
 
 import twofold
 from twofold.editor.server import new_token
@@ -221,13 +221,7 @@ def test_redrawing_in_the_side_view_adds_a_key_there_and_leaves_the_front(
     assert "no key at this view" in pg.locator("#selection-info").text_content()
 
     # drag its first handle: on release a key is made here from the shape shown, and moved
-    box = pg.locator('#handles .handle[data-index="0"]').bounding_box()
-    hx, hy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    pg.mouse.move(hx, hy)
-    pg.mouse.down()
-    for i in range(1, 6):
-        pg.mouse.move(hx - 5 * i, hy + 4 * i)
-    pg.mouse.up()
+    drag_handle(pg, 0, (-5, 4))
     pg.wait_for_selector('#picture[data-revision="1"]')
     assert "drawn key" in pg.locator("#selection-info").text_content()
     assert picture_markup(pg) != side

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
+from browser_support import SHOTS, browser, canvas_mapping, drag_handle, on_disk, page, server, wait_until  # noqa: F401
 from test_editor_regions import draw_polygon
 
 SHAPES = [
@@ -60,13 +60,7 @@ def test_draw_redraw_in_the_side_view_browse_overlap_undo_redo_reload(page: tupl
     pg.locator(f'#strokes li[data-stroke="{first}"]').click()
     pg.wait_for_selector("#handles .handle")
     assert "no key at this view" in pg.locator("#selection-info").text_content()
-    box = pg.locator('#handles .handle[data-index="1"]').bounding_box()
-    hx, hy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-    pg.mouse.move(hx, hy)
-    pg.mouse.down()
-    for i in range(1, 6):
-        pg.mouse.move(hx - 4 * i, hy + 3 * i)
-    pg.mouse.up()
+    drag_handle(pg, 1, (-4, 3))
     pg.wait_for_selector('#picture[data-revision="4"]')
     keys = session.snapshot().document["strokes"][0]["keys"]
     assert [(k["yaw"], k["pitch"]) for k in keys] == [(0, 0), (90, 0)]

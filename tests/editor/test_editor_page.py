@@ -12,7 +12,7 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, VIEWPORT, browser, page, server, wait_until  # noqa: F401  (fixtures)
+from browser_support import SHOTS, VIEWPORT, browser, drag_handle, page, server, wait_until  # noqa: F401  (fixtures)
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
@@ -70,14 +70,7 @@ def test_the_page_shows_browses_edits_and_undoes(page: tuple[object, list[str]],
     keys_before = len(next(s for s in document["strokes"] if s["id"] == "nose")["keys"])
 
     # drag a handle: on release the server deforms the stroke and adds a key here; autosave writes it
-    handle = pg.locator('#handles .handle[data-index="0"]').bounding_box()
-    hx, hy = handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2
-    pg.mouse.move(hx, hy)
-    pg.mouse.down()
-    for i in range(1, 6):
-        pg.mouse.move(hx + 6 * i, hy - 4 * i)
-    pg.screenshot(path=str(SHOTS / "twofold-editor-dragging.png"))
-    pg.mouse.up()
+    drag_handle(pg, 0, (6, -4), before_release=lambda: pg.screenshot(path=str(SHOTS / "twofold-editor-dragging.png")))
     pg.wait_for_selector('#picture[data-revision="1"]')
 
     def nose_keys() -> int:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, browser, on_disk, page, server, wait_until  # noqa: F401  (fixtures)
+from browser_support import SHOTS, browser, drag_handle, on_disk, page, server, wait_until  # noqa: F401  (fixtures)
 
 from twofold.io.jsonfile import save
 from twofold.model.core import Model
@@ -67,13 +67,7 @@ def test_timeline_frames_redraw_at_a_frame_and_play(page: tuple[object, list[str
     pg.wait_for_selector("#handles .handle")
     assert "no key at this view" in pg.locator("#selection-info").text_content()
     nose_before = next(s for s in session.snapshot().document["strokes"] if s["id"] == "nose")
-    handle = pg.locator('#handles .handle[data-index="0"]').bounding_box()
-    hx, hy = handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2
-    pg.mouse.move(hx, hy)
-    pg.mouse.down()
-    for i in range(1, 6):
-        pg.mouse.move(hx + 5 * i, hy - 6 * i)
-    pg.mouse.up()
+    drag_handle(pg, 0, (5, -6))
     pg.wait_for_selector('#picture[data-revision="3"]')
     nose = next(s for s in session.snapshot().document["strokes"] if s["id"] == "nose")
     assert len(nose["keys"]) == len(nose_before["keys"]) + 1

@@ -7,6 +7,7 @@ its stroke id. Every renderer reads frames only.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -55,6 +56,23 @@ class Drawable:
             return [self.points]
         cuts = [0, *self.subpaths, len(self.points)]
         return [self.points[a:b] for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+
+
+#: the fields of `Drawable` that have defaults, with them (for `drawable`)
+_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Drawable) if f.default is not dataclasses.MISSING}
+
+
+def drawable(stroke_id: str, points: NDArray[np.float64], closed: bool, style: Style, depth: float,
+             name: str | None = None, subpaths: tuple[int, ...] = (), fill_rule: str = "nonzero") -> Drawable:
+    """``Drawable(stroke_id, points, closed, style, depth, name, subpaths, fill_rule)``, the rest defaults,
+    made without the frozen dataclass's field-by-field constructor: for code that makes thousands of
+    drawables a frame from values it has checked (the sheets)."""
+    out = object.__new__(Drawable)
+    fields = out.__dict__
+    fields.update(_DEFAULTS)
+    fields.update(stroke_id=stroke_id, points=points, closed=closed, style=style, depth=depth, name=name,
+                  subpaths=subpaths, fill_rule=fill_rule)
+    return out
 
 
 def derived(template: Drawable, stroke_id: str, points: NDArray[np.float64],

@@ -43,6 +43,7 @@ import math
 import os
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Union
 
@@ -227,11 +228,18 @@ class ArtNode:
 
     def shapes(self) -> Iterator[ArtShape]:
         """Every shape below, in paint order."""
+        return iter(self.all_shapes)
+
+    @cached_property
+    def all_shapes(self) -> tuple[ArtShape, ...]:
+        """Every shape below, in paint order (found once: the node never changes)."""
+        out: list[ArtShape] = []
         for c in self.children:
             if isinstance(c, ArtShape):
-                yield c
+                out.append(c)
             else:
-                yield from c.shapes()
+                out.extend(c.all_shapes)
+        return tuple(out)
 
     def nodes(self) -> Iterator[ArtNode]:
         """This node and every group below it, depth first."""

@@ -58,6 +58,7 @@ from scipy.spatial import cKDTree
 from twofold.errors import SheetError
 from twofold.evaluate.curves import polyline_to_bezier
 from twofold.frame import Drawable
+from twofold.frame import drawable as make_drawable
 from twofold.model.core import Style
 from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, replace_points, tree_points
 
@@ -704,13 +705,13 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDAr
             pts, subs = (ring_parts[0], ()) if nr == 1 else _joined(ring_parts)
             fill_id = sid if sid not in used else unique(sid)
             used.setdefault(fill_id, 1)
-            out.append(Drawable(fill_id, pts, True, style, depth, sid, subs, s.fill_rule))
+            out.append(make_drawable(fill_id, pts, True, style, depth, sid, subs, s.fill_rule))
         if open_parts and s.style.stroke is not None:
             got = line_only.get(s.style)
             style = got if got is not None else line_only.setdefault(s.style, replace(s.style, fill=None))
             pts, subs = _joined(open_parts)
             line_id = unique(sid if fill_id is None else f"{fill_id}-stroke")
-            out.append(Drawable(line_id, pts, False, style, depth, name=sid, subpaths=subs))
+            out.append(make_drawable(line_id, pts, False, style, depth, name=sid, subpaths=subs))
     return out
 
 

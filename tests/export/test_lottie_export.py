@@ -118,8 +118,14 @@ def test_a_turntable_loops_into_its_first_frame(head_turn: FrameSequence) -> Non
 
 @pytest.fixture(scope="module")
 def ribbon() -> FrameSequence:
-    """The twisting ribbon sheet at 4 fps: clipped bands whose paths change vertex counts."""
+    """The twisting ribbon sheet at 4 fps: bands whose shapes are clipped to them."""
     return load_sequence("ribbon", fps=4.0)[1]
+
+
+@pytest.fixture(scope="module")
+def card() -> FrameSequence:
+    """The card folding twice, at 4 fps: pieces whose outlines change vertex counts as the folds turn."""
+    return load_sequence("card", fps=4.0)[1]
 
 
 def _first_hold(doc: dict) -> int:
@@ -127,16 +133,23 @@ def _first_hold(doc: dict) -> int:
     holds = [key["t"] + 1 for la in doc["layers"] if la["ty"] == 4 for group in la["shapes"]
              for it in group["it"] if it["ty"] == "sh" and it["ks"]["a"] == 1
              for key in it["ks"]["k"] if key.get("h") == 1]
-    assert holds, "the ribbon's paths change vertex counts: there must be hold keyframes"
+    assert holds, "the card's paths change vertex counts: there must be hold keyframes"
     return min(holds)
 
 
-def test_changing_vertex_counts_are_padded_and_held_and_clips_become_masks(ribbon: FrameSequence) -> None:
-    doc = lottie_document(ribbon, 256)
+def test_changing_vertex_counts_are_padded_and_held(card: FrameSequence) -> None:
+    doc = lottie_document(card, 256)
     k = _first_hold(doc)
     assert 0 < k < doc["op"]
+    for j, frame in enumerate(card.frames):
+        assert _names_alive(doc, j) == _frame_names(frame), f"frame {j}"
+
+
+def test_clips_become_masks(ribbon: FrameSequence) -> None:
+    doc = lottie_document(ribbon, 256)
     masked = [la for la in doc["layers"] if la.get("hasMask")]
     assert masked and all(m["mode"] == "a" for la in masked for m in la["masksProperties"])
+    assert any(d.clip for f in ribbon.frames for d in f.drawables)
     for j, frame in enumerate(ribbon.frames):
         assert _names_alive(doc, j) == _frame_names(frame), f"frame {j}"
 
@@ -214,12 +227,12 @@ def _lottie_frames(lottie_js: str, doc: dict, frames: list[int]) -> list[np.ndar
     return out
 
 
-@pytest.mark.parametrize("ref", ["head", "airplane", "hand", "ribbon", "house-flyby"])
+@pytest.mark.parametrize("ref", ["head", "airplane", "hand", "ribbon", "card", "house-flyby"])
 def test_lottie_web_draws_the_frames_as_twofold_does(ref: str, lottie_js: str, head_turn: FrameSequence,
-                                                     ribbon: FrameSequence) -> None:
+                                                     ribbon: FrameSequence, card: FrameSequence) -> None:
     """A frame where the paint order has just changed (head, the scene), where lines of varying width
-    (airplane) or Boolean shapes with holes (hand) are drawn, or where a hold keyframe has just jumped
-    to another vertex count under a clip (ribbon)."""
+    (airplane) or Boolean shapes with holes (hand) are drawn, where shapes are clipped to the twist's
+    bands (ribbon), or where a hold keyframe has just jumped to another vertex count (card)."""
     from twofold.io.jsonfile import load
     from twofold.samples import sample_path
 
@@ -230,12 +243,16 @@ def test_lottie_web_draws_the_frames_as_twofold_does(ref: str, lottie_js: str, h
         sequence = turntable_sequence(load(sample_path(ref)), frames=12 if ref == "airplane" else 3, pitch=10.0)
     elif ref == "ribbon":
         sequence, size = ribbon, 320
+    elif ref == "card":
+        sequence = card
     else:
         sequence, size = load_sequence(ref, fps=6.0)[1], None
     doc = lottie_document(sequence, size)
     frames = sequence.frames
-    if ref == "ribbon":
+    if ref == "card":
         k = _first_hold(doc)
+    elif ref == "ribbon":  # the frame with the most clipped shapes
+        k = max(range(len(frames)), key=lambda j: sum(1 for d in frames[j].drawables if d.clip))
     elif ref == "airplane":
         k = next(j for j, f in enumerate(frames) if any(d.line_outline is not None for d in f.drawables))
     elif ref == "hand":

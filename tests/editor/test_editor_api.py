@@ -236,6 +236,22 @@ def test_the_websocket_tells_every_tab_of_a_new_revision(client: TestClient) -> 
         assert tab_a.receive_json() == {"type": "revision", "revision": 2, "label": "undo rename"}
 
 
+def test_a_pose_over_the_websocket_is_answered_as_the_http_pose(client: TestClient) -> None:
+    with client.websocket_connect(WS, headers=AUTH) as tab:
+        assert tab.receive_json()["type"] == "revision"
+        tab.send_json({"type": "pose", "id": 7, "yaw": 30, "pitch": -10})
+        answer = tab.receive_json()
+        assert (answer["type"], answer["id"], answer["status"]) == ("pose", 7, 200)
+        assert answer["body"] == client.post("/api/pose", json={"yaw": 30, "pitch": -10}).json()
+        # a bad request gets the HTTP answer's error, at its pointer, and the socket stays open
+        tab.send_json({"type": "pose", "id": 8, "yaw": "east", "pitch": 0})
+        bad = tab.receive_json()
+        assert (bad["id"], bad["status"]) == (8, 400) and bad["body"]["problems"][0][0] == "/yaw"
+        tab.send_text("not json")  # ignored, as any message the server does not know
+        tab.send_json({"type": "pose", "id": 9, "yaw": 0, "pitch": 0})
+        assert tab.receive_json()["id"] == 9
+
+
 # --- views ----------------------------------------------------------------------------------------------
 
 def test_pose_gives_the_svg_and_the_paint_order(client: TestClient) -> None:

@@ -305,17 +305,27 @@ def _json_errors(handler: Handler, folder: Path) -> Handler:
     async def run(request: Request) -> Response:
         try:
             return await handler(request)
-        except SessionError as e:
-            return error_response(e.status, folder_message(e.message, folder), e.problems, **e.extra)
-        except ProblemsError as e:
-            return error_response(422, folder_message(str(e), folder), e.problems)
-        except TwofoldError as e:
-            return error_response(422, folder_message(str(e), folder))
-        except Exception:
-            log.exception("twofold edit: %s %s failed", request.method, request.url.path)
-            return error_response(500, "internal error in the editor server; its terminal shows the details")
+        except Exception as e:  # noqa: BLE001 - every failure becomes its JSON answer
+            status, body = error_of(e, folder, f"{request.method} {request.url.path}")
+            return JSONResponse(body, status_code=status)
 
     return run
+
+
+def error_of(e: Exception, folder: Path, what: str) -> tuple[int, dict[str, Any]]:
+    """The status and JSON body that answer a failure (`error_response`'s layout); an unexpected one is
+    logged with ``what`` failed, and answered without its details."""
+    if isinstance(e, SessionError):
+        status, message, problems, extra = e.status, e.message, e.problems, e.extra
+    elif isinstance(e, ProblemsError):
+        status, message, problems, extra = 422, str(e), list(e.problems), {}
+    elif isinstance(e, TwofoldError):
+        status, message, problems, extra = 422, str(e), [], {}
+    else:
+        log.error("twofold edit: %s failed", what, exc_info=e)
+        status, message, problems, extra = 500, "internal error in the editor server; its terminal shows the details", [], {}
+    body = {"error": folder_message(message, folder), "problems": [[p, m] for p, m in problems], **extra}
+    return status, body
 
 
 async def _read_json(request: Request) -> dict[str, Any]:
@@ -424,13 +434,18 @@ class _Api:
     # -- views --
 
     async def pose(self, request: Request) -> Response:
-        body = await _read_json(request)
+        return JSONResponse(await self._pose_of(await _read_json(request)))
+
+    async def _pose_of(self, body: Any) -> dict[str, Any]:
+        """The answer to a pose request's body (over HTTP or the WebSocket)."""
+        if not isinstance(body, dict):
+            raise BadRequest("expected a JSON object", [("", "expected an object")])
         yaw, pitch = json_number(body, "yaw"), json_number(body, "pitch")
         roll, t = json_number(body, "roll", 0.0), json_number(body, "time", 0.0)
         size = json_int(body, "size", None, low=1, high=MAX_EXPORT_SIZE)
         tab = json_str(body, "tab", None)
         points = json_bool(body, "points")
-        return JSONResponse(await run_in_threadpool(self._pose, yaw, pitch, roll, t, size, tab, points))
+        return await run_in_threadpool(self._pose, yaw, pitch, roll, t, size, tab, points)
 
     def _pose(self, yaw: float, pitch: float, roll: float, t: float, size: int | None, tab: str | None,
               points: bool) -> dict[str, Any]:
@@ -597,6 +612,17 @@ class _Api:
 
     # -- the WebSocket --
 
+    async def _socket_pose(self, request: dict[str, Any], put: Callable[[dict[str, Any]], None]) -> None:
+        """Answer a ``{"type": "pose", "id", ...}`` message as `POST /api/pose` would: ``{"type": "pose",
+        "id", "status", "body"}``, the body the HTTP answer's."""
+        rid = request.get("id")
+        fields = {k: v for k, v in request.items() if k not in ("type", "id")}
+        try:
+            status, body = 200, await self._pose_of(fields)
+        except Exception as e:  # noqa: BLE001 - answered as POST /api/pose would answer it
+            status, body = error_of(e, self.session.folder, "a pose over the WebSocket")
+        put({"type": "pose", "id": rid, "status": status, "body": body})
+
     async def websocket(self, websocket: WebSocket) -> None:
         await websocket.accept()
         loop = asyncio.get_running_loop()
@@ -630,11 +656,23 @@ class _Api:
                     if len(data) > self.max_body_bytes:
                         await websocket.close(code=1009)
                         break
+                    request = _socket_request(data)
+                    if request is not None and request.get("type") == "pose":
+                        tg.start_soon(self._socket_pose, request, put)
                 tg.cancel_scope.cancel()
         except WebSocketDisconnect:
             pass
         finally:
             unsubscribe()
+
+
+def _socket_request(data: str | bytes) -> dict[str, Any] | None:
+    """A WebSocket message as a JSON object, or None (anything else is ignored)."""
+    try:
+        message = json.loads(data)
+    except (ValueError, UnicodeDecodeError):
+        return None
+    return message if isinstance(message, dict) else None
 
 
 def _existing(path: Path, where: str) -> Path:

@@ -39,7 +39,41 @@ export async function getModel() {
   }
 }
 
-export const pose = (view) => call("POST", "/api/pose", view);
+// Poses go over the page's WebSocket when it is open (a drag across the view grid asks for dozens a
+// second, and a message costs less than a request), else as POST /api/pose; the answer is the same.
+let socket = null;
+let nextId = 0;
+const waiting = new Map();  // id -> {resolve, reject}
+
+/** Use ``ws`` (open, or opening) for poses; its "pose" answers must be passed to `socketAnswer`. */
+export function useSocket(ws) {
+  socket = ws;
+  ws.addEventListener("close", () => {
+    if (socket === ws) socket = null;
+    for (const {reject} of waiting.values()) {
+      reject(new ApiError(0, {error: "the editor's server does not answer (was it stopped?)"}));
+    }
+    waiting.clear();
+  });
+}
+
+/** A "pose" message from the WebSocket: the answer to one of this page's poses. */
+export function socketAnswer(message) {
+  const w = waiting.get(message.id);
+  if (!w) return;
+  waiting.delete(message.id);
+  if (message.status === 200) w.resolve(message.body);
+  else w.reject(new ApiError(message.status, message.body));
+}
+
+export function pose(view) {
+  if (socket?.readyState !== WebSocket.OPEN) return call("POST", "/api/pose", view);
+  const id = ++nextId;
+  return new Promise((resolve, reject) => {
+    waiting.set(id, {resolve, reject});
+    socket.send(JSON.stringify({type: "pose", id, ...view}));
+  });
+}
 export const controlPoints = (stroke, view) =>
   call("POST", "/api/control_points", {stroke, yaw: view.yaw, pitch: view.pitch, time: view.time});
 export const keys = (stroke) => call("POST", "/api/keys", {stroke});

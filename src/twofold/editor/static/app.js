@@ -685,10 +685,12 @@ document.addEventListener("keydown", (e) => {
 
 function connect() {
   const ws = new WebSocket(`ws://${location.host}/ws`);
+  api.useSocket(ws);
   ws.addEventListener("message", (e) => {
     let event;
     try { event = JSON.parse(e.data); } catch { return; }
-    if (event.type === "revision" && event.revision !== state.revision) loadModel();
+    if (event.type === "pose") api.socketAnswer(event);
+    else if (event.type === "revision" && event.revision !== state.revision) loadModel();
     else if (event.type === "saved" && state.model) {
       state.model.saved_revision = event.revision;
       state.model.dirty = event.revision !== state.model.revision;

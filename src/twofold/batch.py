@@ -218,8 +218,8 @@ def items_from_args(sources: Sequence[str], kind: str, out_dir: str | os.PathLik
     if kind not in KINDS:
         raise TwofoldError(f"kind {kind!r}: expected one of {', '.join(KINDS)}")
     folder = Path(out_dir)
-    if not folder.is_dir():
-        raise TwofoldError(f"{folder}: output folder does not exist")
+    if folder.exists() and not folder.is_dir():
+        raise TwofoldError(f"{folder}: not a folder")
     ending = suffix or DEFAULT_SUFFIX[kind]
     if not ending.startswith("."):
         ending = "." + ending
@@ -236,6 +236,8 @@ def items_from_args(sources: Sequence[str], kind: str, out_dir: str | os.PathLik
     problems += _output_problems(items, pointers)
     if problems:
         raise TwofoldError("\n".join(f"{ptr}: {msg}" for ptr, msg in problems))
+    # every input is good: the folder is made, as `twofold turntable -o DIR/` makes its own
+    folder.mkdir(parents=True, exist_ok=True)
     return items
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -601,6 +602,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except TwofoldError as e:
         print(f"twofold {args.command}: error: {e}", file=sys.stderr)
         return EXIT_ERROR
+    except BrokenPipeError:
+        # the reader went away (``twofold info head | head -2``): not an error, and nothing more to say
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_OK
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""
         print(f"twofold {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)

@@ -43,6 +43,7 @@ export async function getModel() {
 // second, and a message costs less than a request), else as POST /api/pose; the answer is the same.
 let socket = null;
 let nextId = 0;
+const POSE_TIMEOUT_MS = 10000;
 const waiting = new Map();  // id -> {resolve, reject}
 
 /** Use ``ws`` (open, or opening) for poses; its "pose" answers must be passed to `socketAnswer`. */
@@ -70,7 +71,12 @@ export function pose(view) {
   if (socket?.readyState !== WebSocket.OPEN) return call("POST", "/api/pose", view);
   const id = ++nextId;
   return new Promise((resolve, reject) => {
-    waiting.set(id, {resolve, reject});
+    // an answer that never comes (a server too busy to keep its messages) must not hold the page up
+    const timer = setTimeout(() => {
+      if (waiting.delete(id)) reject(new ApiError(0, {error: "the editor's server did not answer a pose in time"}));
+    }, POSE_TIMEOUT_MS);
+    const done = (fn) => (value) => { clearTimeout(timer); fn(value); };
+    waiting.set(id, {resolve: done(resolve), reject: done(reject)});
     socket.send(JSON.stringify({type: "pose", id, ...view}));
   });
 }

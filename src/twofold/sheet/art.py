@@ -231,6 +231,32 @@ class ArtNode:
         return iter(self.all_shapes)
 
     @cached_property
+    def packed(self) -> tuple[NDArray[np.float64], NDArray[np.intp], NDArray[np.bool_]]:
+        """Every polyline below in paint order, packed (found once; read-only): points (P, 2), where each
+        polyline starts (K + 1,), and whether each is a ring (K,). See `tree_points`."""
+        pieces: list[NDArray[np.float64]] = []
+        counts: list[int] = []
+        rings: list[bool] = []
+        for c in self.children:
+            if isinstance(c, ArtShape):
+                pieces.extend(c.rings)
+                pieces.extend(c.open_paths)
+                counts.extend(len(a) for a in (*c.rings, *c.open_paths))
+                rings.extend([True] * len(c.rings) + [False] * len(c.open_paths))
+            else:
+                pts, starts, closed = c.packed
+                pieces.append(pts)
+                counts.extend(np.diff(starts).tolist())
+                rings.extend(closed.tolist())
+        points = np.concatenate(pieces) if pieces else np.zeros((0, 2))
+        starts = np.zeros(len(counts) + 1, dtype=np.intp)
+        np.cumsum(counts, out=starts[1:])
+        flags = np.array(rings, dtype=bool)
+        for a in (points, starts, flags):
+            a.setflags(write=False)
+        return points, starts, flags
+
+    @cached_property
     def all_shapes(self) -> tuple[ArtShape, ...]:
         """Every shape below, in paint order (found once: the node never changes)."""
         out: list[ArtShape] = []
@@ -348,15 +374,6 @@ def fill_region(rings: Sequence[NDArray[np.float64]], fill_rule: FillRule = "non
     return shapely.union_all(faces[keep])
 
 
-def _arrays_of(node: ArtNode, arrays: list[NDArray[np.float64]]) -> None:
-    for c in node.children:
-        if isinstance(c, ArtShape):
-            arrays.extend(c.rings)
-            arrays.extend(c.open_paths)
-        else:
-            _arrays_of(c, arrays)
-
-
 def _moved_shape(like: ArtShape, rings: tuple[NDArray[np.float64], ...], open_paths: tuple[NDArray[np.float64], ...],
                  style: Style, bbox: BBox) -> ArtShape:
     """``like`` with new polylines: read-only float arrays and their box, made by `replace_points`.
@@ -395,11 +412,8 @@ def tree_points(node: ArtNode) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
 
     → points (P, 2), starts (K + 1,): polyline k is ``points[starts[k]:starts[k + 1]]``.
     """
-    arrays: list[NDArray[np.float64]] = []
-    _arrays_of(node, arrays)
-    starts = np.zeros(len(arrays) + 1, dtype=np.intp)
-    np.cumsum([len(a) for a in arrays], out=starts[1:])
-    return (np.concatenate(arrays) if arrays else np.zeros((0, 2))), starts
+    points, starts, _ = node.packed
+    return points, starts
 
 
 def _shape_boxes(node: ArtNode, points: NDArray[np.float64], starts: NDArray[np.intp]) -> list[BBox]:
@@ -428,7 +442,8 @@ def map_points(node: ArtNode, fn: Callable[[NDArray[np.float64]], NDArray[np.flo
     and recomputed from the moved rings when asked for.
     """
     points, starts = tree_points(node)
-    moved = np.asarray(fn(points), dtype=np.float64) if len(points) else points
+    # the packed points are the node's own (read-only): ``fn`` gets a copy it may change
+    moved = np.asarray(fn(points.copy()), dtype=np.float64) if len(points) else points
     if moved.shape != points.shape:
         raise SheetError(f"a point map returned shape {moved.shape} for points of shape {points.shape}")
     return replace_points(node, moved, starts, style)

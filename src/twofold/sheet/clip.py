@@ -209,8 +209,7 @@ class MeshLocator:
 
 def _closed_flags(node: ArtNode) -> NDArray[np.bool_]:
     """Per polyline of `tree_points` (node): is it a ring?"""
-    return np.array([c for s in node.shapes() for c in [True] * len(s.rings) + [False] * len(s.open_paths)],
-                    dtype=bool)
+    return node.packed[2]
 
 
 def densify(node: ArtNode, max_segment: float) -> ArtNode:

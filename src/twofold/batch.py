@@ -435,8 +435,6 @@ def _plan(item: BatchItem, out_kind: str) -> _Plan:
     s = dict(item.settings)
     data = _load(item.kind, item.source)
     if item.kind == "turntable":
-        from twofold.evaluate.pose import evaluator_for
-
         if not data.strokes:
             raise TwofoldError(f"{item.source}: the model has no strokes: there is nothing to turn")
         canvas = Frame(data.canvas.width, data.canvas.height, None)  # the size of every frame

@@ -49,7 +49,7 @@ from twofold.errors import FileFormatError, ModelError, ProblemsError, TwofoldEr
 from twofold.evaluate.pose import evaluator_for
 from twofold.evaluate.views import view_key
 from twofold.frame import Frame
-from twofold.io.jsonfile import document_from_model, parse_json
+from twofold.io.jsonfile import parse_json
 from twofold.editor.media import media_routes
 from twofold.editor.session import (
     AUTOSAVE_DELAY_S,
@@ -57,7 +57,6 @@ from twofold.editor.session import (
     Change,
     Conflict,
     EditorSession,
-    InvalidDocument,
     NotFound,
     PathRefused,
     SessionError,
@@ -673,24 +672,6 @@ def _socket_request(data: str | bytes) -> dict[str, Any] | None:
     except (ValueError, UnicodeDecodeError):
         return None
     return message if isinstance(message, dict) else None
-
-
-def _existing(path: Path, where: str) -> Path:
-    if not path.is_file():
-        raise NotFound(f"{path.name}: no such file in the model's folder", [(where, "no such file")])
-    return path
-
-
-def _import_rivers(path: Path) -> Any:
-    from twofold.io.rivers import import_rivers
-
-    return import_rivers(path)
-
-
-def _import_svg(specs: list[tuple[Path, float, float]], name: str | None) -> Any:
-    from twofold.io.svg_import import import_svg_views
-
-    return import_svg_views(specs, name=name)
 
 
 async def _http_error(request: Request, exc: Exception) -> Response:

@@ -234,11 +234,10 @@ def import_job(folder: Path, body: dict[str, Any]) -> tuple[Callable[[], ImportR
     """The import a request asks for (``kind`` ``rivers`` with a ``path``, or ``svg`` with ``views``), as a
     function to run in a worker thread, and the change's label; `BadRequest`/`NotFound` for a bad request.
     """
-    app = _app()
     kind = json_str(body, "kind")
     if kind == "rivers":
-        source = app._existing(inside_folder(folder, json_str(body, "path")), "/path")
-        return (lambda: app._import_rivers(source)), f"import {source.name}"
+        source = _existing(inside_folder(folder, json_str(body, "path")), "/path")
+        return (lambda: _import_rivers(source)), f"import {source.name}"
     if kind != "svg":
         raise BadRequest(f"field 'kind': expected 'rivers' or 'svg', found {kind!r}", [("/kind", "unknown kind")])
     views = body.get("views")
@@ -250,10 +249,10 @@ def import_job(folder: Path, body: dict[str, Any]) -> tuple[Callable[[], ImportR
         where = f"/views/{i}"
         if not isinstance(v, dict):
             raise BadRequest(f"{where}: expected an object", [(where, "expected an object")])
-        path = app._existing(inside_folder(folder, v.get("path"), f"{where}/path"), f"{where}/path")
+        path = _existing(inside_folder(folder, v.get("path"), f"{where}/path"), f"{where}/path")
         specs.append((path, json_number(v, "yaw", where=where), json_number(v, "pitch", where=where)))
     name = json_str(body, "name", None)
-    return (lambda: app._import_svg(specs, name)), f"import {', '.join(p.name for p, _, _ in specs)}"
+    return (lambda: _import_svg(specs, name)), f"import {', '.join(p.name for p, _, _ in specs)}"
 
 
 # --- adding one document's strokes to another ----------------------------------------------------------
@@ -336,3 +335,20 @@ def merge_documents(current: dict[str, Any], imported: dict[str, Any]
         doc["constraints"] = [*current.get("constraints", []), *constraints]
     return doc, {k: v for k, v in new_ids.items() if k != v}, warnings
 
+
+def _existing(path: Path, where: str) -> Path:
+    if not path.is_file():
+        raise NotFound(f"{path.name}: no such file in the model's folder", [(where, "no such file")])
+    return path
+
+
+def _import_rivers(path: Path) -> Any:
+    from twofold.io.rivers import import_rivers
+
+    return import_rivers(path)
+
+
+def _import_svg(specs: list[tuple[Path, float, float]], name: str | None) -> Any:
+    from twofold.io.svg_import import import_svg_views
+
+    return import_svg_views(specs, name=name)

@@ -347,6 +347,7 @@ class _TwistPlan:
         self.inside = inside
         self.outside = silhouette.difference(strip)
         self._shade_styles: dict[float, Style] = {}
+        self._prepare()
 
     def _to_sheet(self, x: float, y: float) -> NDArray[np.float64]:
         return x * self.ex + y * self.ey
@@ -355,7 +356,7 @@ class _TwistPlan:
         return np.interp(x, self.xs, self.lo), np.interp(x, self.xs, self.hi)
 
     def _prepare(self) -> None:
-        """What every frame shares, made on the first frame: the flat part, and each side's art inside the
+        """What every frame shares, made once: the flat part, and each side's art inside the
         strip (long segments split, strokes that leave the strip turned into areas) as drawables."""
         self._flat: list[Drawable] = []
         if not self.outside.is_empty:
@@ -375,7 +376,7 @@ class _TwistPlan:
         """The longest straight piece of art that bends with the twist's curves to within
         `TWIST_SAG_PX`: from the curves' sharpest bend at the largest amount keyed (the bands' edges are
         cosines of the strip's half-height across), within [`MAX_SEGMENT_PX`/2, 4·`MAX_SEGMENT_PX`]."""
-        amounts = [abs(float(np.max(np.abs(np.asarray(k.value, dtype=np.float64))))) for k in self.op.amount.keys]
+        amounts = [float(np.max(np.abs(np.asarray(k.value, dtype=np.float64)))) for k in self.op.amount.keys]
         rate = self.op.alpha * max(amounts, default=1.0) * 1.25 / self.length  # rad per pixel, with a margin
         half = 0.5 * float(np.max(self.hi - self.lo)) if len(self.lo) else 0.0
         bend = half * rate * rate  # 1 / the smallest radius of curvature, per pixel
@@ -393,8 +394,6 @@ class _TwistPlan:
         """
         from twofold.sheet.twist import band_polygons, between_curves, twist_pattern
 
-        if not hasattr(self, "_sides"):
-            self._prepare()
         pattern = twist_pattern(self.op.alpha, self.op.beta, amount, length=1.0)
         bands = []
         for band in band_polygons(pattern):
@@ -460,8 +459,8 @@ class _TwistPlan:
 
         def build() -> tuple[Drawable, ...]:
             numbers = [b.band for b, _, _ in bands]
-            # per band: (paint rank, side, drawable, its points, its clip); a band's shapes in paint order
-            per_band: list[list[tuple[int, _Templates, int, NDArray[np.float64], tuple[NDArray[np.float64], ...]]]] = \
+            # per band: (drawable = paint rank, side, its points, its clip); a band's shapes in paint order
+            per_band: list[list[tuple[int, _Templates, NDArray[np.float64], tuple[NDArray[np.float64], ...]]]] = \
                 [[] for _ in bands]
             for plan in plans:
                 if plan is None:
@@ -469,21 +468,17 @@ class _TwistPlan:
                 side, mine, first_c, shown, crossing, rows, more = plan
                 home = [mine[m][0] for m in first_c.tolist()]
                 starts = side.anchor_starts.tolist()
-                sizes = side.sizes.tolist()
                 cross = crossing.tolist()
-                picks = side._picks
                 for j in np.flatnonzero(shown).tolist():
                     i = home[j]
-                    a0 = 3 * starts[j]
-                    pts = rows[a0 + picks[j]] if j in picks else rows[a0:a0 + sizes[j]]
-                    per_band[i].append((j, side, j, pts, rings[i] if cross[j] else ()))
+                    per_band[i].append((j, side, side.points_in(rows, j, starts[j]), rings[i] if cross[j] else ()))
                 for j, i, pts in more:
-                    per_band[i].append((j, side, j, pts, rings[i]))
+                    per_band[i].append((j, side, pts, rings[i]))
             out = list(flat)
             for i, entries in enumerate(per_band):
                 entries.sort(key=_first)
                 out += [derived(side.templates[j], side.ids(numbers[i])[j], pts, clip)
-                        for _, side, j, pts, clip in entries]
+                        for j, side, pts, clip in entries]
                 out += shades[i]
             return tuple(out)
 

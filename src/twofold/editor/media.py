@@ -52,7 +52,7 @@ from twofold.editor.session import (
 )
 from twofold.errors import FileFormatError, ViewError
 from twofold.evaluate.boolean import names, parse_expression, resolve_name
-from twofold.evaluate.pose import _time_lerp, evaluator_for
+from twofold.evaluate.pose import evaluator_for
 from twofold.evaluate.views import rotation_of_view
 from twofold.io.atomic import write_bytes_atomic
 from twofold.io.files import ImportResult
@@ -112,8 +112,7 @@ class _Media:
         rev, _, model = self.session.current()
         ev = evaluator_for(model)
         frame = ev.pose(yaw, pitch, 0.0, t)
-        l0, l1, a = _time_lerp(ev.layers, t)
-        anchors = ev.anchors[l0] + a * (ev.anchors[l1] - ev.anchors[l0])  # (S, 3), object space
+        anchors = ev.anchors_at(t)  # (S, 3), object space
         index = {sk.stroke.id: i for i, sk in enumerate(ev.stroke_keys)}
         r = rotation_of_view(frame.yaw_deg, pitch)
         cx, cy = frame.width / 2.0, frame.height / 2.0

@@ -352,6 +352,12 @@ class Evaluator:
         return Frame(canvas.width, canvas.height, canvas.background, None, yaw_w, pitch, roll, time,
                      tuple(warnings), _lazy=build, _order=tuple(meta[i][0] for i in order))
 
+    def anchors_at(self, time: float = 0.0) -> NDArray[np.float64]:
+        """Every stroke's 3D anchor at ``time`` (S, 3), in object space, in the order of `stroke_keys`
+        (mirror partners included), interpolated between the key times as posing does."""
+        l0, l1, a = _time_lerp(self.layers, float(time))
+        return self.anchors[l0] + a * (self.anchors[l1] - self.anchors[l0])
+
     def control_points(self, stroke_id: str, yaw: float, pitch: float, time: float = 0.0) -> NDArray[np.float64]:
         """A stroke's interpolated control points in the view: (N, 2), the view's screen space (model origin
         at (0, 0), no roll), in the stroke's own curve kind.

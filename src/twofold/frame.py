@@ -82,12 +82,21 @@ def derived(template: Drawable, stroke_id: str, points: NDArray[np.float64],
     What `dataclasses.replace` does, without re-running the checks of the constructor: for frames that
     build thousands of drawables from templates that are already valid.
     """
-    out = object.__new__(Drawable)
-    fields = out.__dict__
-    fields.update(template.__dict__)
+    fields = template.__dict__.copy()
     fields["stroke_id"] = stroke_id
     fields["points"] = points
     fields["clip"] = clip
+    out = object.__new__(Drawable)
+    object.__setattr__(out, "__dict__", fields)
+    return out
+
+
+def with_points(template: Drawable, points: NDArray[np.float64]) -> Drawable:
+    """``template`` with another control polygon, every other field kept (no checks: see `derived`)."""
+    fields = template.__dict__.copy()
+    fields["points"] = points
+    out = object.__new__(Drawable)
+    object.__setattr__(out, "__dict__", fields)
     return out
 
 

@@ -193,6 +193,17 @@ class ArtShape:
         """Whether this shape paints a line."""
         return self.style.stroke is not None and (bool(self.open_paths) or (self.stroke_rings and bool(self.rings)))
 
+    @cached_property
+    def memo(self) -> dict[Any, Any]:
+        """What other modules derive from this shape, kept while it lives (see `ArtNode.memo`)."""
+        return {}
+
+    @cached_property
+    def polylines(self) -> tuple[list[NDArray[np.float64]], list[int], list[bool]]:
+        """Its rings, then its open paths; their point counts; whether each is a ring (for `ArtNode.packed`)."""
+        lines = [*self.rings, *self.open_paths]
+        return lines, [len(a) for a in lines], [True] * len(self.rings) + [False] * len(self.open_paths)
+
     @property
     def segment_count(self) -> int:
         """Line segments of its polylines (a ring of P points has P)."""
@@ -235,23 +246,32 @@ class ArtNode:
         """Every polyline below in paint order, packed (found once; read-only): points (P, 2), where each
         polyline starts (K + 1,), and whether each is a ring (K,). See `tree_points`."""
         pieces: list[NDArray[np.float64]] = []
-        counts: list[int] = []
-        rings: list[bool] = []
+        counts: list[NDArray[np.intp]] = []
+        rings: list[NDArray[np.bool_]] = []
+        run_counts: list[int] = []  # a run of shapes, between groups
+        run_rings: list[bool] = []
         for c in self.children:
             if isinstance(c, ArtShape):
-                pieces.extend(c.rings)
-                pieces.extend(c.open_paths)
-                counts.extend(len(a) for a in (*c.rings, *c.open_paths))
-                rings.extend([True] * len(c.rings) + [False] * len(c.open_paths))
+                lines, line_sizes, line_rings = c.polylines
+                pieces += lines
+                run_counts += line_sizes
+                run_rings += line_rings
             else:
+                if run_counts:
+                    counts.append(np.array(run_counts, dtype=np.intp))
+                    rings.append(np.array(run_rings, dtype=bool))
+                    run_counts, run_rings = [], []
                 pts, starts, closed = c.packed
                 pieces.append(pts)
-                counts.extend(np.diff(starts).tolist())
-                rings.extend(closed.tolist())
+                counts.append(np.diff(starts))
+                rings.append(closed)
+        counts.append(np.array(run_counts, dtype=np.intp))
+        rings.append(np.array(run_rings, dtype=bool))
         points = np.concatenate(pieces) if pieces else np.zeros((0, 2))
-        starts = np.zeros(len(counts) + 1, dtype=np.intp)
-        np.cumsum(counts, out=starts[1:])
-        flags = np.array(rings, dtype=bool)
+        sizes = np.concatenate(counts)
+        starts = np.zeros(len(sizes) + 1, dtype=np.intp)
+        np.cumsum(sizes, out=starts[1:])
+        flags = np.concatenate(rings)
         for a in (points, starts, flags):
             a.setflags(write=False)
         return points, starts, flags
@@ -266,6 +286,19 @@ class ArtNode:
             else:
                 out.extend(c.all_shapes)
         return tuple(out)
+
+    @cached_property
+    def child_boxes(self) -> NDArray[np.float64]:
+        """The boxes of its children, (K, 4) (found once; read-only)."""
+        boxes = np.array([c.box for c in self.children], dtype=np.float64).reshape(-1, 4)
+        boxes.setflags(write=False)
+        return boxes
+
+    @cached_property
+    def memo(self) -> dict[Any, Any]:
+        """What other modules derive from this node, kept while it lives (the node never changes): e.g.
+        how `twofold.sheet.clip.to_drawables` lays out its drawables."""
+        return {}
 
     def nodes(self) -> Iterator[ArtNode]:
         """This node and every group below it, depth first."""

@@ -56,9 +56,9 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from twofold.errors import SheetError
-from twofold.evaluate.curves import polyline_to_bezier
 from twofold.frame import Drawable
 from twofold.frame import drawable as make_drawable
+from twofold.frame import with_points
 from twofold.model.core import Style
 from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, replace_points, tree_points
 
@@ -88,6 +88,10 @@ BOX_EPS = 1e-9
 WINDOW_V_PAD = 0.5
 DEFAULT_BANDS = 12
 SHADE_COLOR = "#000000"
+#: the roll locates every art point in the parameter mesh each frame: its grid's cells are this many
+#: times finer than a mesh's own (`twofold.sheet.mesh.TriangleGrid`), built once per sheet (~15 ms at
+#: the benchmark's size), and about 80% of points stop at their cell's first candidate instead of 47%
+ROLL_GRID_FINENESS = 3.0
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -103,7 +107,7 @@ class MeshLocator:
     of the nearest of the `SNAP_CANDIDATES` triangles whose centroids are nearest.
     """
 
-    def __init__(self, vertices: ArrayLike, triangles: ArrayLike) -> None:
+    def __init__(self, vertices: ArrayLike, triangles: ArrayLike, fineness: float = 1.0) -> None:
         from twofold.sheet.mesh import TriangleGrid
 
         v = np.asarray(vertices, dtype=np.float64)
@@ -125,7 +129,7 @@ class MeshLocator:
         if not good.any():
             raise SheetError("mesh triangles: every triangle is degenerate (no area)")
         self._good = np.flatnonzero(good)
-        self._grid = TriangleGrid(v, t[self._good].astype(np.int64))
+        self._grid = TriangleGrid(v, t[self._good].astype(np.int64), fineness)
         self._centroids = v[t].mean(axis=1)
         self._kd: cKDTree | None = None
         self._outline: Any = None
@@ -185,8 +189,12 @@ class MeshLocator:
         if vals.shape[0] != len(self.vertices):
             raise SheetError(f"mesh values: {vals.shape[0]} rows for a mesh of {len(self.vertices)} vertices")
         tri, bary = self.locate(points)
-        corner = vals[self.triangles[tri]]  # (P, 3, d)
-        return np.einsum("pk,pkd->pd", bary, corner.reshape(len(tri), 3, -1)).reshape(len(tri), *vals.shape[1:])
+        corners = self.triangles[tri]
+        flat = vals.reshape(len(vals), -1)
+        out = bary[:, 0:1] * flat[corners[:, 0]]
+        out += bary[:, 1:2] * flat[corners[:, 1]]
+        out += bary[:, 2:3] * flat[corners[:, 2]]
+        return out.reshape(len(tri), *vals.shape[1:])
 
     @property
     def outline(self) -> Any:
@@ -313,28 +321,32 @@ def _is_box(window: Any) -> bool:
                 and abs(window.area - (x1 - x0) * (y1 - y0)) <= 1e-12 * max((x1 - x0) * (y1 - y0), 1e-300))
 
 
-def _box_side(window: Any) -> Any:
-    """A function from a box to 1 (inside ``window``), −1 (outside) or 0 (straddling its edge)."""
+def _box_sides(window: Any) -> Callable[[NDArray[np.float64]], NDArray[np.int8]]:
+    """A function from boxes (K, 4) to, per box, 1 (inside ``window``), −1 (outside) or 0 (straddling
+    its edge)."""
     wx0, wy0, wx1, wy1 = window.bounds
     ex, ey = BOX_EPS * max(wx1 - wx0, 1e-300), BOX_EPS * max(wy1 - wy0, 1e-300)
     if _is_box(window):
-        def side(b: BBox) -> int:
-            if b[0] >= wx1 - ex or b[2] <= wx0 + ex or b[1] >= wy1 - ey or b[3] <= wy0 + ey:
-                return -1
-            if b[0] >= wx0 - ex and b[2] <= wx1 + ex and b[1] >= wy0 - ey and b[3] <= wy1 + ey:
-                return 1
-            return 0
-        return side
+        def sides(b: NDArray[np.float64]) -> NDArray[np.int8]:
+            x0, y0, x1, y1 = b.T
+            outside = (x0 >= wx1 - ex) | (x1 <= wx0 + ex) | (y0 >= wy1 - ey) | (y1 <= wy0 + ey)
+            inside = (x0 >= wx0 - ex) & (x1 <= wx1 + ex) & (y0 >= wy0 - ey) & (y1 <= wy1 + ey)
+            return np.where(outside, -1, np.where(inside, 1, 0)).astype(np.int8)
+        return sides
     shapely.prepare(window)
 
-    def side_polygon(b: BBox) -> int:
-        if not (b[0] <= b[2] and b[1] <= b[3]) or b[0] > wx1 or b[2] < wx0 or b[1] > wy1 or b[3] < wy0:
-            return -1
-        rect = shapely.box(*b)
-        if window.contains(rect):
-            return 1
-        return 0 if window.intersects(rect) else -1
-    return side_polygon
+    def sides_polygon(b: NDArray[np.float64]) -> NDArray[np.int8]:
+        x0, y0, x1, y1 = b.T
+        out = np.full(len(b), -1, dtype=np.int8)
+        near = np.flatnonzero((x0 <= x1) & (y0 <= y1) & (x0 <= wx1) & (x1 >= wx0) & (y0 <= wy1) & (y1 >= wy0))
+        if len(near):
+            rects = shapely.box(x0[near], y0[near], x1[near], y1[near])
+            inside = shapely.contains(window, rects)
+            out[near[inside]] = 1
+            rest = ~inside
+            out[near[rest]] = np.where(shapely.intersects(window, rects[rest]), 0, -1)
+        return out
+    return sides_polygon
 
 
 def _clipper(window: Any) -> Any:
@@ -453,19 +465,22 @@ def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
     pad = 0.0
     if stroke_outlines:
         pad = stroke_pad if stroke_pad is not None else stroke_half_width(node)
+    sides: Callable[[NDArray[np.float64]], NDArray[np.int8]]
     if pad > 0.0:
-        inner, outer = _box_side(window.buffer(-pad, join_style="mitre")), _box_side(window.buffer(pad))
+        inner, outer = _box_sides(window.buffer(-pad, join_style="mitre")), _box_sides(window.buffer(pad))
 
-        def side(b: BBox) -> int:
-            if inner(b) > 0:
-                return 1
-            return -1 if outer(b) < 0 else 0
+        def padded(b: NDArray[np.float64]) -> NDArray[np.int8]:
+            out = inner(b)
+            rest = np.flatnonzero(out <= 0)
+            if len(rest):
+                out[rest] = np.where(outer(b[rest]) < 0, -1, 0)
+            return out
+        sides = padded
     else:
-        side = _box_side(window)
+        sides = _box_sides(window)
     pending: list[ArtShape] = []
 
-    def plan(item: ArtItem) -> ArtItem | int | _Open | None:
-        where = side(item.box)
+    def plan(item: ArtItem, where: int) -> ArtItem | int | _Open | None:
         if where != 0:
             inside = where > 0
             if isinstance(item, ArtShape):
@@ -481,13 +496,14 @@ def clip_tree(node: ArtNode, window: Any, *, stats: ClipStats | None = None,
             pending.append(item)
             return len(pending) - 1
         open_node = _Open(item)
-        for child in item.children:
-            part = plan(child)
+        # the children's boxes classified at once
+        for child, at in zip(item.children, sides(item.child_boxes).tolist(), strict=True):
+            part = plan(child, at)
             if part is not None:
                 open_node.parts.append(part)
         return open_node
 
-    top = plan(node)
+    top = plan(node, int(sides(np.array([node.box], dtype=np.float64))[0]))
     clipped = _clip_shapes(pending, window, max_segment, stroke_outlines) if pending else []
     st.shapes_clipped += len(pending)
     st.shapes_emptied += sum(c is None for c in clipped)
@@ -650,32 +666,139 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDAr
     drawable for its stroked open paths, ``"<id>-stroke"`` when the shape has both, else ``"<id>"``. Ids
     are made unique with ``-2``, ``-3``… ``point_map`` moves every point first (one call, (P, 2) → (P, 2):
     what `map_points` does, without building a moved tree), and ``prefix`` goes before every id.
+
+    Which drawables a node gives but for their points (ids, styles, subpaths, the polylines each draws)
+    depends on the node alone: it is worked out once per node and per shape (`_layout`, kept in their
+    ``memo``), so a tree clipped anew reuses it for every subtree and shape the clip left as they were.
     """
-    shapes = list(node.shapes())
     points, starts = tree_points(node)
     if len(points) == 0:
         return []
+    layout = _layout(node, prefix, depth)
+    templates = layout.templates
+    if layout.unique is None:
+        ids = [t.stroke_id for t in templates]
+        layout.unique = len(set(ids)) == len(ids)
+    if not layout.unique:  # repeated SVG ids: renamed shape by shape in paint order
+        namer = _Namer()
+        templates = []
+        for shape in node.all_shapes:
+            templates += _shape_templates(shape, prefix, depth, namer)[0]
     if point_map is not None:
         moved = np.asarray(point_map(points), dtype=np.float64)
         if moved.shape != points.shape:
             raise SheetError(f"a point map returned shape {moved.shape} for points of shape {points.shape}")
         points = moved
-    closed = _closed_flags(node)
-    counts = np.diff(starts)
-    # every polyline as one open polyline (rings back at their first point), bridges between them
-    # dropped below: one call of the shared polyline → Bézier rule for all of them
-    first = starts[:-1][closed]
-    chain = np.insert(points, starts[1:][closed], points[first], axis=0)
-    bez = polyline_to_bezier(chain, closed=False)
-    lengths = counts + closed
-    origin = np.concatenate([[0], np.cumsum(lengths)[:-1]])
-    a = 3 * origin
-    b = 3 * (origin + lengths - 1) + (~closed)  # closed layout: 3k points; open: 3k + 1
-    used: dict[str, int] = {}
-    fill_only: dict[Style, Style] = {}
-    line_only: dict[Style, Style] = {}
+    closed = node.packed[2]
+    # straight cubic segments: [P, P + D/3, P + 2D/3] per point, D the step to the next point of its
+    # polyline (round to the first for a ring, nothing after an open polyline's last point)
+    step = points[_next_points(node)] - points
+    rows = np.empty((len(points), 3, 2))
+    rows[:, 0] = points
+    np.add(points, step / 3.0, out=rows[:, 1])
+    np.add(points, 2.0 * step / 3.0, out=rows[:, 2])
+    # every polyline's rows laid end to end (closed: 3k; open: 3k + 1, the two after its last point
+    # dropped); a drawable's polylines follow each other, so its rows are one stretch of them
+    sizes = 3 * np.diff(starts) - 2 * (~closed)
+    placed = rows.reshape(-1, 2)[ranges(3 * starts[:-1], 3 * starts[:-1] + sizes)]
+    at = np.zeros(len(sizes) + 1, dtype=np.intp)
+    np.cumsum(sizes, out=at[1:])
+    cuts, ends = at[layout.lo].tolist(), at[layout.hi].tolist()
+    return [with_points(t, placed[x:y]) for t, x, y in zip(templates, cuts, ends, strict=True)]
 
-    def unique(name: str) -> str:
+
+@dataclass(eq=False)
+class _Layout:
+    """The drawables a node gives (`to_drawables`), but for their points.
+
+    templates : one `Drawable` per drawable, every field final but ``points`` (empty).
+    lo, hi : (D,) the range of the node's polylines (`tree_points` order) each drawable draws.
+    n_polylines : the node's polyline count.
+    unique : whether the ids are distinct, once checked (a layout put together from its subtrees'
+        does not rename clashes; `to_drawables` checks the tree it is given).
+    """
+
+    templates: list[Drawable]
+    lo: NDArray[np.intp]
+    hi: NDArray[np.intp]
+    n_polylines: int
+    unique: bool | None = None
+
+
+def _layout(node: ArtNode, prefix: str, depth: float) -> _Layout:
+    key = ("drawables", prefix, depth)
+    got: _Layout | None = node.memo.get(key)
+    if got is not None:
+        return got
+    templates: list[Drawable] = []
+    los: list[NDArray[np.intp]] = []
+    his: list[NDArray[np.intp]] = []
+    lo: list[int] = []  # a run of shapes' drawables, between groups
+    hi: list[int] = []
+    offset = 0
+    for c in node.children:
+        if isinstance(c, ArtNode):
+            sub = _layout(c, prefix, depth)
+            if lo:
+                los.append(np.array(lo, dtype=np.intp))
+                his.append(np.array(hi, dtype=np.intp))
+                lo, hi = [], []
+            templates += sub.templates
+            los.append(sub.lo + offset)
+            his.append(sub.hi + offset)
+            offset += sub.n_polylines
+            continue
+        made = c.memo.get(key)
+        if made is None:
+            made = c.memo[key] = _shape_templates(c, prefix, depth, None)
+        shown, spans, count = made
+        if shown:
+            templates += shown
+            for x, y in spans:
+                lo.append(offset + x)
+                hi.append(offset + y)
+        offset += count
+    if lo or not los:
+        los.append(np.array(lo, dtype=np.intp))
+        his.append(np.array(hi, dtype=np.intp))
+    got = node.memo[key] = _Layout(templates, np.concatenate(los), np.concatenate(his), offset)
+    return got
+
+
+def _next_points(node: ArtNode) -> NDArray[np.intp]:
+    """Per point of `tree_points` (node), the next point of its polyline: a ring's last goes round to
+    its first, an open polyline's last stays (kept in ``node.memo``)."""
+    got = node.memo.get("next points")
+    if got is None:
+        _, starts, closed = node.packed
+        got = np.arange(1, int(starts[-1]) + 1, dtype=np.intp)
+        last = starts[1:] - 1
+        got[last] = np.where(closed, starts[:-1], last)
+        node.memo["next points"] = got
+    return got
+
+
+def ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]:
+    """``starts[0]…ends[0]−1, starts[1]…ends[1]−1, …`` as one array."""
+    counts = ends - starts
+    if not len(counts):
+        return np.zeros(0, dtype=np.intp)
+    offsets = np.cumsum(counts) - counts
+    return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
+
+
+_NO_POINTS = np.zeros((0, 2))
+_NO_POINTS.setflags(write=False)
+
+
+class _Namer:
+    """Ids made unique in the order they are asked for: a repeated one gets ``-2``, ``-3``…"""
+
+    def __init__(self) -> None:
+        self.used: dict[str, int] = {}
+
+    def unique(self, name: str) -> str:
+        used = self.used
         if name not in used:
             used[name] = 1
             return name
@@ -686,39 +809,50 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDAr
         used[f"{name}-{k + 1}"] = 1
         return f"{name}-{k + 1}"
 
+    def fill(self, name: str) -> str:
+        got = name if name not in self.used else self.unique(name)
+        self.used.setdefault(got, 1)
+        return got
+
+
+_WITHOUT: dict[tuple[Style, str], Style] = {}
+
+
+def _without(style: Style, part: str) -> Style:
+    """``style`` with its ``"fill"`` or ``"stroke"`` set to None (kept for the next frames)."""
+    got = _WITHOUT.get((style, part))
+    if got is None:
+        if len(_WITHOUT) > 4096:
+            _WITHOUT.clear()
+        got = _WITHOUT[(style, part)] = replace(style, fill=None) if part == "fill" else replace(style, stroke=None)
+    return got
+
+
+def _shape_templates(c: ArtShape, prefix: str, depth: float,
+                     namer: _Namer | None) -> tuple[list[Drawable], list[tuple[int, int]], int]:
+    """A shape's drawables but for their points, the range of its polylines each draws, and how many
+    polylines it has."""
+    nr, no = len(c.rings), len(c.open_paths)
+    style = c.style
+    sid = prefix + c.id
+    fill_id: str | None = None
     out: list[Drawable] = []
-    j = 0
-    parts = [bez[x:y] for x, y in zip(a.tolist(), b.tolist(), strict=True)]
-    for s in shapes:
-        nr, no = len(s.rings), len(s.open_paths)
-        ring_parts = parts[j:j + nr]
-        open_parts = parts[j + nr:j + nr + no]
-        j += nr + no
-        fill_id: str | None = None
-        sid = prefix + s.id
-        if ring_parts and (s.style.fill is not None or (s.stroke_rings and s.style.stroke is not None)):
-            style = s.style
-            if not s.stroke_rings and style.stroke is not None:
-                got = fill_only.get(style)
-                style = got if got is not None else fill_only.setdefault(style, replace(style, stroke=None))
-            pts, subs = (ring_parts[0], ()) if nr == 1 else _joined(ring_parts)
-            fill_id = sid if sid not in used else unique(sid)
-            used.setdefault(fill_id, 1)
-            out.append(make_drawable(fill_id, pts, True, style, depth, sid, subs, s.fill_rule))
-        if open_parts and s.style.stroke is not None:
-            got = line_only.get(s.style)
-            style = got if got is not None else line_only.setdefault(s.style, replace(s.style, fill=None))
-            pts, subs = _joined(open_parts)
-            line_id = unique(sid if fill_id is None else f"{fill_id}-stroke")
-            out.append(make_drawable(line_id, pts, False, style, depth, name=sid, subpaths=subs))
-    return out
-
-
-def _joined(parts: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], tuple[int, ...]]:
-    if len(parts) == 1:
-        return parts[0], ()
-    offsets = np.cumsum([len(p) for p in parts])[:-1]
-    return np.concatenate(parts), tuple(int(o) for o in offsets)
+    spans: list[tuple[int, int]] = []
+    if nr and (style.fill is not None or (c.stroke_rings and style.stroke is not None)):
+        shown = style if c.stroke_rings or style.stroke is None else _without(style, "stroke")
+        subs = tuple(np.cumsum([3 * len(r) for r in c.rings[:-1]]).tolist()) if nr > 1 else ()
+        fill_id = sid if namer is None else namer.fill(sid)
+        out.append(make_drawable(fill_id, _NO_POINTS, True, shown, depth, sid, subs, c.fill_rule))
+        spans.append((0, nr))
+    if no and style.stroke is not None:
+        subs = tuple(np.cumsum([3 * len(q) - 2 for q in c.open_paths[:-1]]).tolist()) if no > 1 else ()
+        line_id = sid if fill_id is None else f"{fill_id}-stroke"
+        if namer is not None:
+            line_id = namer.unique(line_id)
+        out.append(make_drawable(line_id, _NO_POINTS, False, _without(style, "fill"), depth, sid,
+                                 subs))
+        spans.append((nr, nr + no))
+    return out, spans, nr + no
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -752,7 +886,8 @@ class RollingArt:
             if carried is not None:
                 sides.append(ArtNode(side, carried.children))
         self.strip = ArtNode("strip", tuple(sides))
-        self.sheet = MeshLocator(uf, triangles)
+        # located in every frame: a finer grid finds most points at their cell's first candidate
+        self.sheet = MeshLocator(uf, triangles, fineness=ROLL_GRID_FINENESS)
         #: the longest a segment in the parameter space may be before it is split: the median uv edge
         self.max_segment = self.sheet.edge_length
         #: where the strip is painted (the union of its filled areas): shading darkens paint only, not

@@ -37,7 +37,7 @@ from twofold.errors import SheetError
 from twofold.frame import Drawable, Frame, derived
 from twofold.model.core import Style
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
-from twofold.sheet.clip import RollingArt, clip_tree, densify, stroke_half_width, to_drawables
+from twofold.sheet.clip import RollingArt, clip_tree, densify, ranges, stroke_half_width, to_drawables
 from twofold.sheet.fold import BACK, FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
@@ -448,7 +448,7 @@ class _TwistPlan:
                   - np.repeat(np.cumsum(reps) - reps, reps)) if len(js) else js
             more: list[tuple[int, int, NDArray[np.float64]]] = []
             if len(js):
-                idx = _ranges(side.anchor_starts[js], side.anchor_starts[js + 1])
+                idx = ranges(side.anchor_starts[js], side.anchor_starts[js + 1])
                 n_anchors = side.anchor_starts[js + 1] - side.anchor_starts[js]
                 extra_rows = side.some_rows(js, place(side, idx, np.repeat(numbers[ms], n_anchors)))
                 at = (np.cumsum(n_anchors) - n_anchors).tolist()
@@ -538,15 +538,6 @@ class _TwistPlan:
         return out
 
 
-def _ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]:
-    """``starts[0]…ends[0]−1, starts[1]…ends[1]−1, …`` as one array."""
-    counts = ends - starts
-    if not len(counts):
-        return np.zeros(0, dtype=np.intp)
-    offsets = np.cumsum(counts) - counts
-    return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
-
-
 def _complex_points(z: NDArray[np.complex128]) -> NDArray[np.float64]:
     """Points x + iy as an (N, 2) float array (a view, no copy)."""
     return z.view(np.float64).reshape(-1, 2)
@@ -634,7 +625,7 @@ class _Templates:
         first, last = self.anchor_starts[js], self.anchor_starts[js + 1]
         counts = last - first
         shift = np.repeat(np.cumsum(counts) - counts - first, counts)
-        return self.control_points(anchors, self.nxt[_ranges(first, last)] + shift)
+        return self.control_points(anchors, self.nxt[ranges(first, last)] + shift)
 
     def points_in(self, rows: NDArray[np.float64], j: int, at: int) -> NDArray[np.float64]:
         """Drawable ``j``'s control points in ``rows``, its anchors' block starting at anchor ``at``."""

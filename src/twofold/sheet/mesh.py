@@ -200,9 +200,11 @@ class TriangleGrid:
     large interior triangle is listed in a few dozen cells. Points try their cell's candidates one at a
     time for ``LOCATE_PASSES`` rounds, each round only for the points still unplaced (most find their
     triangle in the first); the rest, mostly points outside the mesh, try all remaining at once.
+    ``fineness`` divides the cell: finer cells list fewer triangles each, so that more points stop at
+    their first candidate, for a grid that costs more to build (for meshes located in many times).
     """
 
-    def __init__(self, vertices: NDArray[np.float64], triangles: NDArray[np.int64]) -> None:
+    def __init__(self, vertices: NDArray[np.float64], triangles: NDArray[np.int64], fineness: float = 1.0) -> None:
         m = len(triangles)
         a = vertices[triangles[:, 0]]
         b = vertices[triangles[:, 1]]
@@ -219,7 +221,7 @@ class TriangleGrid:
         # half a typical triangle across: most points then stop at their cell's first candidate
         cell = 0.5 * math.sqrt(2.0 * float(np.median(np.abs(det)))) if m else 1.0
         # at most about four cells per triangle, whatever the spread of triangle sizes
-        cell = max(cell, math.sqrt(float(extent[0] * extent[1]) / (4.0 * max(m, 1))), 1e-12)
+        cell = max(cell, math.sqrt(float(extent[0] * extent[1]) / (4.0 * max(m, 1))), 1e-12) / fineness
         self.cell = cell
         # the same division as the cells of boxes and points below: the far edge lands in the last cell
         last = np.floor(extent / cell).astype(np.int64)
@@ -269,20 +271,31 @@ class TriangleGrid:
         start = self.starts[cid]
         n_c = self.starts[cid + 1] - start
         has = n_c > 0
-        idx, start, n_c = idx[has], start[has], n_c[has]
+        if not has.all():
+            idx, start, n_c = idx[has], start[has], n_c[has]
         if len(idx) == 0:
             return tri_out, bary_out
         px, py = x[idx], y[idx]
-        # passes over the candidates in their order, each for the points still unplaced
+        # passes over the candidates in their order, each for the points still unplaced; the first
+        # pass (where most points stop) writes every point's result, and undoes the misses'
         for k in range(LOCATE_PASSES):
-            live = n_c > k
-            if not live.all():
-                idx, start, n_c, px, py = idx[live], start[live], n_c[live], px[live], py[live]
-            if len(idx) == 0:
-                return tri_out, bary_out
+            if k:
+                live = n_c > k
+                if not live.all():
+                    idx, start, n_c, px, py = idx[live], start[live], n_c[live], px[live], py[live]
+                if len(idx) == 0:
+                    return tri_out, bary_out
             t = self.entries[start + k]
             l0, l1, l2 = self._bary(px, py, t)
             hit = np.minimum(np.minimum(l0, l1), l2) >= -LOCATE_EPS
+            if k == 0:
+                tri_out[idx] = t
+                bary_out[idx] = np.stack([l0, l1, l2], axis=1)
+                miss = np.flatnonzero(~hit)
+                tri_out[idx[miss]] = -1
+                bary_out[idx[miss]] = np.nan
+                idx, start, n_c, px, py = idx[miss], start[miss], n_c[miss], px[miss], py[miss]
+                continue
             found = idx[hit]
             tri_out[found] = t[hit]
             bary_out[found, 0] = l0[hit]

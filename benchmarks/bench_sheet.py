@@ -14,11 +14,10 @@ triangles; the counts actually reached are printed. Stages:
   boundary, and `rectangle_map` (the harmonic map, its factorisation included; a new mesh each run);
 - manipulation: one `ArapSolver.solve` with 4 handles, a new drag position each call (factorised once);
 - roll, twist, fold: one `SheetEvaluator.frame` each: every art point placed, with the Bézier control
-  points, clips and paint order (the roll and the fold also make their drawable objects then; the twist
-  makes them when they are first read, and the table shows the time with them too), on a sheet with one
-  roll at
-  amount 0.5, one twist at amount 1, one fold at 180° with the crease refinement; each evaluator is
-  built once, outside the timing, and warmed with one frame.
+  points, clips and paint order. A frame makes its `Drawable` objects (one per painted path) when a
+  renderer first reads them, as the model evaluator's frames do; the table shows the time with them
+  too. One roll at amount 0.5, one twist at amount 1, one fold at 180° with the crease refinement; each
+  evaluator is built once, outside the timing, and warmed with one frame.
 
 Each row is the median of several runs (the machine is shared and noisy). The table is the report, so
 the script always exits 0; stages that miss the target say MISS. With ``--profile`` each stage that
@@ -379,8 +378,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"MISS: {len(misses)} of {len(stages)} stages are less than {SPEEDUP_TARGET:g}× faster than the paper: "
               f"{', '.join(misses)}" if misses else
               f"all {len(stages)} stages at least {SPEEDUP_TARGET:g}× faster than the paper")
-        print("\na frame: every art point placed, Bézier control points, clips and paint order included; the roll and "
-              "fold make their drawable objects at once, the twist when they are first read (last column)")
+        print("\na frame: every art point placed, Bézier control points, clips and paint order included; its drawable "
+              "objects are made when they are first read (last column: the frame with them)")
         print("\nonce per sheet (not in the paper's table; single runs):")
         for label, t in info:
             print(f"  {label}: {t * 1e3:.0f} ms")

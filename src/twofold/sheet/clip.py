@@ -65,11 +65,13 @@ from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, repl
 __all__ = [
     "ClipStats",
     "MeshLocator",
+    "PlacedArt",
     "RollingArt",
     "art_to_uv",
     "clip_tree",
     "densify",
     "map_to_screen",
+    "place_drawables",
     "prefixed",
     "roll_window",
     "shading_bands",
@@ -660,7 +662,37 @@ def prefixed(node: ArtNode, prefix: str) -> ArtNode:
 
 def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDArray[np.float64]],
                   NDArray[np.float64]] | None = None, prefix: str = "") -> list[Drawable]:
-    """The shapes below ``node`` as `Drawable` s, in paint order: straight cubic segments, styles kept.
+    """The shapes below ``node`` as `Drawable` s, in paint order: `place_drawables`, the objects made."""
+    placed = place_drawables(node, depth=depth, point_map=point_map, prefix=prefix)
+    return [] if placed is None else placed.drawables()
+
+
+class PlacedArt:
+    """Drawables of a side's art with every point placed, made into `Drawable` objects on request.
+
+    templates : one `Drawable` per drawable, every field final but ``points``; points : their control
+    points one after another, drawable k's at ``points[cuts[k]:ends[k]]``. A frame keeps these and makes
+    the objects when a renderer first reads its drawables.
+    """
+
+    __slots__ = ("templates", "points", "cuts", "ends")
+
+    def __init__(self, templates: list[Drawable], points: NDArray[np.float64], cuts: list[int],
+                 ends: list[int]) -> None:
+        self.templates, self.points, self.cuts, self.ends = templates, points, cuts, ends
+
+    def __len__(self) -> int:
+        return len(self.templates)
+
+    def drawables(self) -> list[Drawable]:
+        placed = self.points
+        return [with_points(t, placed[x:y]) for t, x, y in zip(self.templates, self.cuts, self.ends, strict=True)]
+
+
+def place_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDArray[np.float64]],
+                    NDArray[np.float64]] | None = None, prefix: str = "") -> PlacedArt | None:
+    """The shapes below ``node`` as drawables, in paint order, every point placed (None: no points):
+    straight cubic segments, styles kept.
 
     A shape gives one closed drawable for its rings (fill, and stroke when ``stroke_rings``), and one open
     drawable for its stroked open paths, ``"<id>-stroke"`` when the shape has both, else ``"<id>"``. Ids
@@ -673,7 +705,7 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDAr
     """
     points, starts = tree_points(node)
     if len(points) == 0:
-        return []
+        return None
     layout = _layout(node, prefix, depth)
     templates = layout.templates
     if layout.unique is None:
@@ -703,8 +735,7 @@ def to_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[NDAr
     placed = rows.reshape(-1, 2)[ranges(3 * starts[:-1], 3 * starts[:-1] + sizes)]
     at = np.zeros(len(sizes) + 1, dtype=np.intp)
     np.cumsum(sizes, out=at[1:])
-    cuts, ends = at[layout.lo].tolist(), at[layout.hi].tolist()
-    return [with_points(t, placed[x:y]) for t, x, y in zip(templates, cuts, ends, strict=True)]
+    return PlacedArt(templates, placed, at[layout.lo].tolist(), at[layout.hi].tolist())
 
 
 @dataclass(eq=False)
@@ -919,18 +950,24 @@ class RollingArt:
     def roll_drawables(self, amount: float, screen_xy: ArrayLike, *, cylinder: float = 0.0,
                        shading: float = 0.0, bands: int = DEFAULT_BANDS) -> list[Drawable]:
         """`roll` as drawables, the points mapped on the way (no moved tree is built): the same picture."""
+        return [d for p in self.roll_placed(amount, screen_xy, cylinder=cylinder, shading=shading, bands=bands)
+                for d in p.drawables()]
+
+    def roll_placed(self, amount: float, screen_xy: ArrayLike, *, cylinder: float = 0.0,
+                    shading: float = 0.0, bands: int = DEFAULT_BANDS) -> list[PlacedArt]:
+        """`roll_drawables` with every point placed, the drawable objects not made yet."""
         a, k = _check_amount(amount), _check_cylinder(cylinder)
         screen = _check_mesh_values("screen_xy", screen_xy, len(self.sheet.vertices))
         clipped = clip_tree(self.strip, roll_window(a), max_segment=self.max_segment)
-        out: list[Drawable] = []
+        out: list[PlacedArt | None] = []
         if clipped is not None:
-            out += to_drawables(clipped, point_map=lambda p: self.sheet.interpolate(
-                np.stack([sheet_u(p[:, 0], a, k), p[:, 1]], axis=1), screen))
+            out.append(place_drawables(clipped, point_map=lambda p: self.sheet.interpolate(
+                np.stack([sheet_u(p[:, 0], a, k), p[:, 1]], axis=1), screen)))
         if shading > 0.0:
             shade = self._shading(a, k, shading, bands)
             if shade is not None:
-                out += to_drawables(shade, point_map=lambda p: self.sheet.interpolate(p, screen))
-        return out
+                out.append(place_drawables(shade, point_map=lambda p: self.sheet.interpolate(p, screen)))
+        return [p for p in out if p is not None]
 
     def _shading(self, amount: float, cylinder: float, strength: float, bands: int) -> ArtNode | None:
         """The shading bands in the sheet's parameters, clipped to the painted part of the window."""

@@ -37,7 +37,16 @@ from twofold.errors import SheetError
 from twofold.frame import Drawable, Frame, derived
 from twofold.model.core import Style
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
-from twofold.sheet.clip import RollingArt, clip_tree, densify, ranges, stroke_half_width, to_drawables
+from twofold.sheet.clip import (
+    PlacedArt,
+    RollingArt,
+    clip_tree,
+    densify,
+    place_drawables,
+    ranges,
+    stroke_half_width,
+    to_drawables,
+)
 from twofold.sheet.fold import BACK, FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
 from twofold.sheet.mesh import SheetMesh, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
@@ -201,18 +210,21 @@ class SheetEvaluator:
         """The sheet at ``time`` (seconds) as a frame: drawables back to front, in the output's size."""
         if not math.isfinite(time):
             raise SheetError(f"time must be a finite number, got {time!r}")
-        if self._roll is not None:
-            drawables = self._rolled(time)
-        elif self._twist is not None:
-            return Frame(self.width, self.height, self.sheet.output.background, None, time=time,
-                         warnings=tuple(self.warnings),
-                         _lazy=self._twist.frame(float(self._value(self._twist.op.amount, time)[0])))
-        elif self._handles is not None:
-            drawables = self._dragged(time)
+        # every point is placed now; the drawable objects are made when a renderer first reads them
+        if self._twist is not None:
+            build = self._twist.frame(float(self._value(self._twist.op.amount, time)[0]))
         else:
-            drawables = self._folded(time)
-        return Frame(self.width, self.height, self.sheet.output.background, tuple(drawables), time=time,
-                     warnings=tuple(self.warnings))
+            if self._roll is not None:
+                placed = self._rolled(time)
+            elif self._handles is not None:
+                placed = self._dragged(time)
+            else:
+                placed = self._folded(time)
+
+            def build() -> tuple[Drawable, ...]:
+                return tuple(d for p in placed for d in p.drawables())
+        return Frame(self.width, self.height, self.sheet.output.background, None, time=time,
+                     warnings=tuple(self.warnings), _lazy=build)
 
     def _handle_positions(self, time: float) -> NDArray[np.float64] | None:
         if self._handles is None:
@@ -221,20 +233,21 @@ class SheetEvaluator:
         xy = self._value(op.positions, time).reshape(-1, 2)
         return solver.solve(xy)  # type: ignore[attr-defined,no-any-return]
 
-    def _rolled(self, time: float) -> list[Drawable]:
+    def _rolled(self, time: float) -> list[PlacedArt]:
         assert self._roll is not None
         op, rolling, mesh, rest = self._roll
         amount = float(np.clip(self._value(op.amount, time)[0], 0.0, 1.0))
         posed = self._handle_positions(time)
         screen = mesh.vertices if posed is None else posed
-        out: list[Drawable] = []
+        out: list[PlacedArt] = []
         if not rest.is_empty:
             flat = clip_tree(self.front.root, rest, stroke_outlines=True)
-            if flat is not None:
-                out += to_drawables(flat, prefix="front/")
-        return out + rolling.roll_drawables(amount, screen, cylinder=op.cylinder, shading=1.0 if op.shading else 0.0)
+            placed = None if flat is None else place_drawables(flat, prefix="front/")
+            if placed is not None:
+                out.append(placed)
+        return out + rolling.roll_placed(amount, screen, cylinder=op.cylinder, shading=1.0 if op.shading else 0.0)
 
-    def _dragged(self, time: float) -> list[Drawable]:
+    def _dragged(self, time: float) -> list[PlacedArt]:
         from twofold.sheet.clip import MeshLocator
 
         posed = self._handle_positions(time)
@@ -242,9 +255,10 @@ class SheetEvaluator:
         mesh = self.mesh
         rest = MeshLocator(mesh.vertices, mesh.triangles)
         node = densify(self.front.root, rest.edge_length)
-        return to_drawables(node, point_map=lambda p: rest.interpolate(p, posed), prefix="front/")
+        placed = place_drawables(node, point_map=lambda p: rest.interpolate(p, posed), prefix="front/")
+        return [] if placed is None else [placed]
 
-    def _folded(self, time: float) -> list[Drawable]:
+    def _folded(self, time: float) -> list[PlacedArt]:
         pieces = flat_sheet(self.silhouette)
         for i, op in enumerate(self.ops):
             assert isinstance(op, Fold)
@@ -271,8 +285,8 @@ class SheetEvaluator:
             self._dense_art[side] = densify((self.front if side == FRONT else self.back).root, MAX_SEGMENT_PX)
         return self._dense_art[side]
 
-    def _paint(self, pieces: list[Piece]) -> list[Drawable]:
-        out: list[Drawable] = []
+    def _paint(self, pieces: list[Piece]) -> list[PlacedArt]:
+        out: list[PlacedArt] = []
         for k, p in enumerate(sorted(pieces, key=lambda q: q.layer)):
             if p.edge_on:
                 continue
@@ -288,7 +302,9 @@ class SheetEvaluator:
                 continue
             prefix = f"piece-{k}/{'front' if p.side == FRONT else 'back'}/"
             identity = p.warp is None and bool(np.array_equal(p.matrix, np.eye(3)))
-            out += to_drawables(clipped, point_map=None if identity else p.place, prefix=prefix)
+            placed = place_drawables(clipped, point_map=None if identity else p.place, prefix=prefix)
+            if placed is not None:
+                out.append(placed)
         return out
 
 

@@ -436,7 +436,7 @@ class _TwistPlan:
                 y = side.t[anchors]
             else:
                 lam = (side.lam if pattern.direction > 0 else side.lam_mirrored)[anchors]
-                y = between_curves(pattern, band, pattern.alpha * side.xn[anchors], lam)
+                y = between_curves(pattern, band, pattern.alpha * side.xn[anchors], lam, single=True)
             return side.base[anchors] + (y + 1.0) * side.half_width[anchors] * ey
 
         # per side: each shape's first band, everything placed by it at once; then the further bands

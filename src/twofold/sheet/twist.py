@@ -618,13 +618,23 @@ def twisted_y(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.float64]
 
 
 def between_curves(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.float64],
-                   lam: NDArray[np.float64]) -> NDArray[np.float64]:
+                   lam: NDArray[np.float64], *, single: bool = False) -> NDArray[np.float64]:
     """``lower + λ·(upper − lower)``: the point at fraction ``lam`` of the way across ``band`` from its
     lower curve, at phases ``phi``, mirrored for a negative amount. `_curve` for the band's two curves,
-    computed together (not for the identity pattern)."""
+    computed together (not for the identity pattern).
+
+    ``single``: the cosines in single precision, after reducing their phases to [−π, π] in double (about
+    ten times faster; y off by at most ~3e-7 of the strip's half-height, under 1e-4 px on the benchmark's
+    460 px card, where the SVG writer keeps 0.01 px): for frames, which place tens of thousands of points.
+    """
     upper_arg = phi - band * p.beta
-    lower = np.cos(upper_arg + p.beta)
-    upper = np.cos(upper_arg)
+    if single:
+        turned = (upper_arg - (2.0 * math.pi) * np.round(upper_arg * (0.5 / math.pi))).astype(np.float32)
+        upper = np.cos(turned).astype(np.float64)
+        lower = np.cos(turned + np.float32(p.beta)).astype(np.float64)
+    else:
+        lower = np.cos(upper_arg + p.beta)
+        upper = np.cos(upper_arg)
     # the first curve (the lower one of band 0) is flat at −1 until f_{−1} reaches its trough
     first = band == 0
     if first.any():

@@ -462,39 +462,51 @@ class _TwistPlan:
             js = np.repeat(again, reps)
             ms = (np.repeat(first[again] + 1, reps) + np.arange(int(reps.sum()))
                   - np.repeat(np.cumsum(reps) - reps, reps)) if len(js) else js
-            more: list[tuple[int, int, NDArray[np.float64]]] = []
+            extra, again_at = rows[:0], js
             if len(js):
                 idx = ranges(side.anchor_starts[js], side.anchor_starts[js + 1])
                 n_anchors = side.anchor_starts[js + 1] - side.anchor_starts[js]
-                extra_rows = side.some_rows(js, place(side, idx, np.repeat(numbers[ms], n_anchors)))
-                at = (np.cumsum(n_anchors) - n_anchors).tolist()
-                more = [(j, mine[m][0], side.points_in(extra_rows, j, a))
-                        for j, m, a in zip(js.tolist(), ms.tolist(), at, strict=True)]
-            plans.append((side, mine, first_c, shown, crossing, rows, more))
+                extra = side.some_rows(js, place(side, idx, np.repeat(numbers[ms], n_anchors)))
+                again_at = 3 * (np.cumsum(n_anchors) - n_anchors)
+            plans.append((side, (rows, extra), np.array([m[0] for m in mine], dtype=np.intp), first_c, shown,
+                          crossing, js, ms, again_at))
         flat = self._flat
 
         def build() -> tuple[Drawable, ...]:
             numbers = [b.band for b, _, _ in bands]
-            # per band: (drawable = paint rank, side, its points, its clip); a band's shapes in paint order
-            per_band: list[list[tuple[int, _Templates, NDArray[np.float64], tuple[NDArray[np.float64], ...]]]] = \
-                [[] for _ in bands]
+            # each band's drawables come from the side it shows: runs of one side's entries, band by band
+            runs: list[list[Drawable]] = [[] for _ in bands]
             for plan in plans:
                 if plan is None:
                     continue
-                side, mine, first_c, shown, crossing, rows, more = plan
-                home = [mine[m][0] for m in first_c.tolist()]
-                starts = side.anchor_starts.tolist()
-                cross = crossing.tolist()
-                for j in np.flatnonzero(shown).tolist():
-                    i = home[j]
-                    per_band[i].append((j, side, side.points_in(rows, j, starts[j]), rings[i] if cross[j] else ()))
-                for j, i, pts in more:
-                    per_band[i].append((j, side, pts, rings[i]))
+                side, sources, band_of, first_c, shown, crossing, js, ms, again_at = plan
+                # what each drawable of this side shows: its band, its template, where its points start
+                # in ``rows`` (first placement) or ``extra`` (placed again by a further band), whether
+                # it is clipped to its band's outline; by band, then in paint order
+                shown_j = np.flatnonzero(shown)
+                e_band = np.concatenate([band_of[first_c[shown_j]], band_of[ms]])
+                e_j = np.concatenate([shown_j, js])
+                e_start = np.concatenate([3 * side.anchor_starts[shown_j], again_at])
+                e_clip = np.concatenate([crossing[shown_j], np.ones(len(js), dtype=bool)])
+                e_again = np.concatenate([np.zeros(len(shown_j), dtype=bool), np.ones(len(js), dtype=bool)])
+                order = np.lexsort((e_j, e_band))
+                e_band, e_j, e_start, e_clip, e_again = (e_band[order], e_j[order], e_start[order], e_clip[order],
+                                                         e_again[order])
+                cuts = np.flatnonzero(np.diff(e_band)) + 1
+                bounds = [0, *cuts.tolist(), len(e_band)]
+                templates, sizes, picks = side.templates, side.size_list, side.picks
+                for lo, hi in zip(bounds[:-1], bounds[1:], strict=True):
+                    if lo == hi:
+                        continue
+                    i = int(e_band[lo])
+                    ids, ring = side.ids(numbers[i]), rings[i]
+                    runs[i] = [derived(templates[j], ids[j], (sources[g][a:a + sizes[j]] if j not in picks
+                                                              else sources[g][a + picks[j]]), ring if c else ())
+                               for j, a, c, g in zip(e_j[lo:hi].tolist(), e_start[lo:hi].tolist(),
+                                                     e_clip[lo:hi].tolist(), e_again[lo:hi].tolist(), strict=True)]
             out = list(flat)
-            for i, entries in enumerate(per_band):
-                entries.sort(key=_first)
-                out += [derived(side.templates[j], side.ids(numbers[i])[j], pts, clip)
-                        for j, side, pts, clip in entries]
+            for i in range(len(bands)):
+                out += runs[i]
                 out += shades[i]
             return tuple(out)
 
@@ -621,6 +633,9 @@ class _Templates:
         self.lo = np.minimum.reduceat(along, row_starts[:-1]) if n else np.zeros(0)
         self.hi = np.maximum.reduceat(along, row_starts[:-1]) if n else np.zeros(0)
         self._ids: dict[int, list[str]] = {}
+        self.size_list: list[int] = sizes.tolist()
+        #: the open drawables of several subpaths, whose rows are picked out of their block
+        self.picks = self._picks
 
     @staticmethod
     def control_points(anchors: NDArray[np.complex128], nxt: NDArray[np.intp]) -> NDArray[np.float64]:

@@ -419,9 +419,7 @@ def _clip_shapes(shapes: Sequence[ArtShape], window: Any, max_segment: float | N
 def _clip_with_stroke_outlines(shapes: Sequence[ArtShape], fills: list[int], lines: list[int], regions: Any,
                                clip: Any, max_segment: float | None) -> list[ArtItem | None]:
     """`_clip_shapes` with strokes painted as clipped areas."""
-    widths = np.array([shapes[i].style.stroke_width for i in lines], dtype=np.float64)
-    painted = shapely.buffer(np.array([shapes[i].linework for i in lines], dtype=object), widths / 2.0, quad_segs=4)
-    bands = clip(painted)
+    bands = clip(_stroke_areas([shapes[i] for i in lines]))
     if max_segment is not None:
         regions = shapely.segmentize(regions, max_segment)
         bands = shapely.segmentize(bands, max_segment)
@@ -442,6 +440,22 @@ def _clip_with_stroke_outlines(shapes: Sequence[ArtShape], fills: list[int], lin
                 parts.append(ArtShape(f"{shape.id}-stroke" if parts else shape.id, tuple(rings), style, "evenodd",
                                       (), False, _region=b))
         out.append(None if not parts else parts[0] if len(parts) == 1 else ArtNode(shape.id, tuple(parts)))
+    return out
+
+
+def _stroke_areas(shapes: Sequence[ArtShape]) -> NDArray[Any]:
+    """The area each shape's stroke paints (its lines widened by half the stroke width each way), as an
+    array of geometries; found once per shape (kept in its memo), for the clips of every frame."""
+    areas = [s.memo.get("stroke area") for s in shapes]
+    missing = [k for k, a in enumerate(areas) if a is None]
+    if missing:
+        widths = np.array([shapes[k].style.stroke_width for k in missing], dtype=np.float64)
+        made = shapely.buffer(np.array([shapes[k].linework for k in missing], dtype=object), widths / 2.0,
+                              quad_segs=4)
+        for k, g in zip(missing, made.tolist(), strict=True):
+            areas[k] = shapes[k].memo["stroke area"] = g
+    out = np.empty(len(areas), dtype=object)
+    out[:] = areas
     return out
 
 

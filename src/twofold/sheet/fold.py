@@ -61,8 +61,12 @@ class Warp:
         out = np.array(points, dtype=np.float64)
         inside = tri >= 0
         if inside.any():
-            corners = self.after[self.mesh.triangles[tri[inside]]]  # (P, 3, 2)
-            out[inside] = np.einsum("pk,pkc->pc", bary[inside], corners)
+            corners = self.mesh.triangles[tri[inside]]
+            weights = bary[inside]
+            moved = weights[:, 0:1] * self.after[corners[:, 0]]
+            moved += weights[:, 1:2] * self.after[corners[:, 1]]
+            moved += weights[:, 2:3] * self.after[corners[:, 2]]
+            out[inside] = moved
         return out
 
 

@@ -629,9 +629,16 @@ def between_curves(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.flo
     """
     upper_arg = phi - band * p.beta
     if single:
-        turned = (upper_arg - (2.0 * math.pi) * np.round(upper_arg * (0.5 / math.pi))).astype(np.float32)
+        # in place where it can be: a frame's arrays are large, and fewer of them keeps the heap still
+        turns = upper_arg * (0.5 / math.pi)
+        np.round(turns, out=turns)
+        turns *= -2.0 * math.pi
+        turns += upper_arg
+        turned = turns.astype(np.float32)
         upper = np.cos(turned).astype(np.float64)
-        lower = np.cos(turned + np.float32(p.beta)).astype(np.float64)
+        turned += np.float32(p.beta)
+        np.cos(turned, out=turned)
+        lower = turned.astype(np.float64)
     else:
         lower = np.cos(upper_arg + p.beta)
         upper = np.cos(upper_arg)
@@ -644,8 +651,12 @@ def between_curves(p: TwistPattern, band: NDArray[np.int64], phi: NDArray[np.flo
         last = p.last_lens + 1
         upper[(band == last) & (phi >= last * p.beta)] = 1.0
         lower[(band == last + 1) & (phi >= last * p.beta)] = 1.0
-    y = lower + lam * (upper - lower)
-    return y if p.direction > 0 else -y
+    upper -= lower
+    upper *= lam
+    upper += lower
+    if p.direction < 0:
+        np.negative(upper, out=upper)
+    return upper
 
 
 def shade(

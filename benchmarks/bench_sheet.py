@@ -11,7 +11,10 @@ groups, as drawn art is grouped. Mesh steps are chosen so that the card's mesh h
 triangles; the counts actually reached are printed. Stages:
 
 - mesh and parameterisation: `triangulate` of the silhouette, the four corners snapped onto its
-  boundary, and `rectangle_map` (the harmonic map, its factorisation included; a new mesh each run);
+  boundary, and `rectangle_map` (the harmonic map, its factorisation included; a new mesh each run).
+  Below the table the parameterisation alone is timed too (a copy of the mesh each run, so that it is
+  factorised again): the paper's figure is "the preprocessing (i.e., mesh parameterization)", and its
+  §4.1 calls the triangulation a one-time offline pre-process; the table's row keeps both;
 - manipulation: one `ArapSolver.solve` with 4 handles, a new drag position each call (factorised once);
 - roll, twist, fold: one `SheetEvaluator.frame` each: every art point placed, with the Bézier control
   points, clips and paint order. A frame makes its `Drawable` objects (one per painted path) when a
@@ -50,7 +53,7 @@ from twofold.sheet.arap import ArapSolver  # noqa: E402
 from twofold.sheet.art import read_art  # noqa: E402
 from twofold.sheet.evaluate import SheetEvaluator  # noqa: E402
 from twofold.sheet.harmonic import rectangle_map, snap_to_boundary  # noqa: E402
-from twofold.sheet.mesh import triangulate  # noqa: E402
+from twofold.sheet.mesh import SheetMesh, triangulate  # noqa: E402
 from twofold.sheet.model import ArtSource, Fold, FoldLineKey, MeshSettings, Roll, Sheet, Twist  # noqa: E402
 
 #: the paper's timings (§6.1), seconds
@@ -329,6 +332,17 @@ def main(argv: list[str] | None = None) -> int:
         t_mesh = median_seconds(mesh_and_map, 1, repeat=rep)
         stages.append(("mesh + parameterisation", mesh_and_map, t_mesh, PAPER_S["mesh"]))
 
+        # the parameterisation alone, on the mesh as built (a copy each run, so that its factorisation,
+        # kept per mesh, is made again): the paper's figure is "the preprocessing (i.e., mesh
+        # parameterization)", and §4.1 calls the triangulation a one-time offline pre-process
+        def map_only() -> object:
+            again = SheetMesh(mesh.vertices, mesh.triangles, mesh.boundary, mesh.holes)
+            corners, _ = snap_to_boundary(again, corner_points())
+            return rectangle_map(again, corners, (0.0, 0.0, 0.5, 1.0))
+
+        info.append(("of the first row, the parameterisation alone (corners snapped, the harmonic map with its "
+                     "factorisation; median)", median_seconds(map_only, 1, repeat=rep)))
+
         v = mesh.vertices
         handles = np.array([int(np.argmin(np.hypot(*(v - c).T))) for c in corner_points()])
         one_drag = dragging(ArapSolver(v, mesh.triangles, handles), v, handles)
@@ -380,9 +394,9 @@ def main(argv: list[str] | None = None) -> int:
               f"all {len(stages)} stages at least {SPEEDUP_TARGET:g}× faster than the paper")
         print("\na frame: every art point placed, Bézier control points, clips and paint order included; its drawable "
               "objects are made when they are first read (last column: the frame with them)")
-        print("\nonce per sheet (not in the paper's table; single runs):")
+        print("\nonce per sheet (not in the paper's table; single runs unless marked):")
         for label, t in info:
-            print(f"  {label}: {t * 1e3:.0f} ms")
+            print(f"  {label}: {t * 1e3:.1f} ms" if t < 0.1 else f"  {label}: {t * 1e3:.0f} ms")
 
         if args.profile:
             for label, fn, ours, paper in stages:

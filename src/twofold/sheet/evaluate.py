@@ -571,10 +571,6 @@ def _complex_points(z: NDArray[np.complex128]) -> NDArray[np.float64]:
     return z.view(np.float64).reshape(-1, 2)
 
 
-def _first(entry: tuple[Any, ...]) -> int:
-    return int(entry[0])
-
-
 class _Templates:
     """One side's art as drawables made once, for a twist: its Bézier control points are straight cubic
     segments, so a frame places only the segments' ends (the anchors) and puts the two inner control
@@ -584,7 +580,7 @@ class _Templates:
     Placed anchors A (complex x + iy) and the step D to the next anchor of the same subpath make the
     control points ``[A, A + D/3, A + 2D/3]`` per anchor, laid end to end: a closed drawable's points are
     exactly its anchors' block of that array, an open one's the block less its last two entries. Only an
-    open drawable of several subpaths needs its rows picked out (`_picks`).
+    open drawable of several subpaths needs its rows picked out (`picks`).
     """
 
     def __init__(self, node: ArtNode | None, plan: _TwistPlan, side: int) -> None:
@@ -596,7 +592,8 @@ class _Templates:
         row_starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
         points = np.concatenate([d.points for d in self.templates]) if n else np.zeros((0, 2))
         anchor_rows, nxt, counts = [], [], []
-        self._picks: dict[int, NDArray[np.intp]] = {}
+        #: the open drawables of several subpaths, whose rows are picked out of their anchors' block
+        self.picks: dict[int, NDArray[np.intp]] = {}
         count = 0
         for j, d in enumerate(self.templates):
             cuts = [0, *d.subpaths, len(d.points)]
@@ -611,7 +608,7 @@ class _Templates:
                 picks.append(3 * here + np.arange(m))
                 here += k
             if not d.closed and len(cuts) > 2:
-                self._picks[j] = np.concatenate(picks)
+                self.picks[j] = np.concatenate(picks)
             counts.append(here)
             count += here
         self.nxt = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.intp)
@@ -634,8 +631,6 @@ class _Templates:
         self.hi = np.maximum.reduceat(along, row_starts[:-1]) if n else np.zeros(0)
         self._ids: dict[int, list[str]] = {}
         self.size_list: list[int] = sizes.tolist()
-        #: the open drawables of several subpaths, whose rows are picked out of their block
-        self.picks = self._picks
 
     @staticmethod
     def control_points(anchors: NDArray[np.complex128], nxt: NDArray[np.intp]) -> NDArray[np.float64]:
@@ -657,13 +652,6 @@ class _Templates:
         counts = last - first
         shift = np.repeat(np.cumsum(counts) - counts - first, counts)
         return self.control_points(anchors, self.nxt[ranges(first, last)] + shift)
-
-    def points_in(self, rows: NDArray[np.float64], j: int, at: int) -> NDArray[np.float64]:
-        """Drawable ``j``'s control points in ``rows``, its anchors' block starting at anchor ``at``."""
-        picks = self._picks.get(j)
-        if picks is not None:
-            return rows[3 * at + picks]
-        return rows[3 * at:3 * at + self.sizes[j]]
 
     def ids(self, band: int) -> list[str]:
         """The ids of the drawables as shown in ``band``."""

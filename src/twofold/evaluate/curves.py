@@ -200,6 +200,19 @@ def polyline_to_bezier(points: NDArray[np.float64], closed: bool) -> NDArray[np.
     return flat if closed else np.concatenate([flat, points[..., -1:, :]], axis=-2)
 
 
+def straight_cubics(points: NDArray, nxt: NDArray[np.intp]) -> NDArray:
+    """`polyline_to_bezier`'s rule for many polylines at once: per point P, with Q = ``points[nxt]`` the
+    next point of its polyline, the rows ``[P, P + (Q − P)/3, P + 2(Q − P)/3]``: (N, 3, 2) for (N, 2)
+    points, (N, 3) for complex ones (x + iy). Laid end to end, a ring's rows are its closed layout; an
+    open polyline's, less the two after its last point, its open one."""
+    third = (points.take(nxt, axis=0) - points) / 3.0
+    rows = np.empty((len(points), 3, *points.shape[1:]), dtype=points.dtype)
+    rows[:, 0] = points
+    np.add(points, third, out=rows[:, 1])
+    np.add(rows[:, 1], third, out=rows[:, 2])
+    return rows
+
+
 def subdivision_to_bezier(points: NDArray[np.float64], closed: bool,
                           tension: NDArray[np.float64] | None = None,
                           offsets: NDArray[np.float64] | None = None) -> NDArray[np.float64]:

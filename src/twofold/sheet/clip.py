@@ -56,11 +56,13 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from twofold.errors import SheetError
+from twofold.evaluate.curves import straight_cubics
 from twofold.frame import Drawable
 from twofold.frame import drawable as make_drawable
 from twofold.frame import with_points
 from twofold.model.core import Style
 from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, replace_points, tree_points
+from twofold.sheet.mesh import TriangleGrid, barycentric_sum
 
 __all__ = [
     "ClipStats",
@@ -110,8 +112,6 @@ class MeshLocator:
     """
 
     def __init__(self, vertices: ArrayLike, triangles: ArrayLike, fineness: float = 1.0) -> None:
-        from twofold.sheet.mesh import TriangleGrid
-
         v = np.asarray(vertices, dtype=np.float64)
         t = np.asarray(triangles)
         if v.ndim != 2 or v.shape[1] != 2 or not np.isfinite(v).all():
@@ -191,11 +191,7 @@ class MeshLocator:
         if vals.shape[0] != len(self.vertices):
             raise SheetError(f"mesh values: {vals.shape[0]} rows for a mesh of {len(self.vertices)} vertices")
         tri, bary = self.locate(points)
-        corners = self.triangles[tri]
-        flat = vals.reshape(len(vals), -1)
-        out = bary[:, 0:1] * flat[corners[:, 0]]
-        out += bary[:, 1:2] * flat[corners[:, 1]]
-        out += bary[:, 2:3] * flat[corners[:, 2]]
+        out = barycentric_sum(bary, self.triangles[tri], vals.reshape(len(vals), -1))
         return out.reshape(len(tri), *vals.shape[1:])
 
     @property
@@ -695,9 +691,6 @@ class PlacedArt:
                  ends: list[int]) -> None:
         self.templates, self.points, self.cuts, self.ends = templates, points, cuts, ends
 
-    def __len__(self) -> int:
-        return len(self.templates)
-
     def drawables(self) -> list[Drawable]:
         placed = self.points
         return [with_points(t, placed[x:y]) for t, x, y in zip(self.templates, self.cuts, self.ends, strict=True)]
@@ -735,14 +728,8 @@ def place_drawables(node: ArtNode, *, depth: float = 0.0, point_map: Callable[[N
         if moved.shape != points.shape:
             raise SheetError(f"a point map returned shape {moved.shape} for points of shape {points.shape}")
         points = moved
-    closed = node.packed[2]
-    # straight cubic segments: [P, P + D/3, P + 2D/3] per point, D the step to the next point of its
-    # polyline (round to the first for a ring, nothing after an open polyline's last point)
-    step = points[_next_points(node)] - points
-    rows = np.empty((len(points), 3, 2))
-    rows[:, 0] = points
-    np.add(points, step / 3.0, out=rows[:, 1])
-    np.add(points, 2.0 * step / 3.0, out=rows[:, 2])
+    closed = _closed_flags(node)
+    rows = straight_cubics(points, _next_points(node))
     # every polyline's rows laid end to end (closed: 3k; open: 3k + 1, the two after its last point
     # dropped); a drawable's polylines follow each other, so its rows are one stretch of them
     sizes = 3 * np.diff(starts) - 2 * (~closed)

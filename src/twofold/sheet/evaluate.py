@@ -34,6 +34,7 @@ import shapely
 from numpy.typing import NDArray
 
 from twofold.errors import SheetError
+from twofold.evaluate.curves import polyline_to_bezier, straight_cubics
 from twofold.frame import Drawable, Frame, derived
 from twofold.model.core import Style
 from twofold.sheet.art import Art, ArtNode, fit_back_to_front, mirrored, read_art
@@ -542,7 +543,6 @@ class _TwistPlan:
         rings, (B, TWIST_SHADES, K, 2)), each black at the opacity that darkens its colours by the shading
         at its middle (averaged along the band), clipped to the sheet inside the strip.
         """
-        from twofold.evaluate.curves import polyline_to_bezier
         from twofold.sheet.twist import shade_factor
 
         if not bands:
@@ -635,12 +635,7 @@ class _Templates:
     @staticmethod
     def control_points(anchors: NDArray[np.complex128], nxt: NDArray[np.intp]) -> NDArray[np.float64]:
         """(3A, 2): ``[A, A + D/3, A + 2D/3]`` per anchor, D the step to anchor ``nxt``."""
-        third = (anchors.take(nxt) - anchors) / 3.0
-        rows = np.empty((len(anchors), 3), dtype=np.complex128)
-        rows[:, 0] = anchors
-        np.add(anchors, third, out=rows[:, 1])
-        np.add(rows[:, 1], third, out=rows[:, 2])
-        return rows.reshape(-1).view(np.float64).reshape(-1, 2)
+        return straight_cubics(anchors, nxt).reshape(-1).view(np.float64).reshape(-1, 2)
 
     def all_rows(self, anchors: NDArray[np.complex128]) -> NDArray[np.float64]:
         """The control points of every drawable, from every anchor placed."""

@@ -39,7 +39,7 @@ import shapely
 from numpy.typing import ArrayLike, NDArray
 
 from twofold.errors import SheetError
-from twofold.sheet.mesh import SheetMesh, triangulate
+from twofold.sheet.mesh import SheetMesh, barycentric_sum, triangulate
 
 FRONT, BACK = 0, 1
 #: a turned piece closer than this to edge-on (|cos θ|) is not drawn: it has no area on the screen
@@ -61,12 +61,7 @@ class Warp:
         out = np.array(points, dtype=np.float64)
         inside = tri >= 0
         if inside.any():
-            corners = self.mesh.triangles[tri[inside]]
-            weights = bary[inside]
-            moved = weights[:, 0:1] * self.after[corners[:, 0]]
-            moved += weights[:, 1:2] * self.after[corners[:, 1]]
-            moved += weights[:, 2:3] * self.after[corners[:, 2]]
-            out[inside] = moved
+            out[inside] = barycentric_sum(bary[inside], self.mesh.triangles[tri[inside]], self.after)
         return out
 
 

@@ -183,6 +183,16 @@ class SheetMesh:
         return self._grid.locate(pts)
 
 
+def barycentric_sum(weights: NDArray[np.float64], corners: NDArray[np.int64],
+                    values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Per point, its triangle's corner ``values`` (N, d) weighted by its barycentric ``weights``
+    (P, 3); ``corners`` (P, 3) are the corners' vertex indices → (P, d)."""
+    out = weights[:, 0:1] * values[corners[:, 0]]
+    out += weights[:, 1:2] * values[corners[:, 1]]
+    out += weights[:, 2:3] * values[corners[:, 2]]
+    return out
+
+
 def _unique_edges(triangles: NDArray[np.int64]) -> NDArray[np.int64]:
     e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
     e.sort(axis=1)

@@ -140,6 +140,24 @@ def test_inside_is_coarser_than_the_boundary(meshes: dict[str, SheetMesh], name:
     assert length.max() <= 2.0 * INNER
 
 
+def test_the_inside_of_a_large_sheet_is_an_even_lattice() -> None:
+    # rows near the boundary, then equilateral triangles at interior_step with no seam in the middle
+    poly = shapely.box(0, 0, 600, 400)
+    mesh = triangulate(poly, 4.0, 16.0)
+    check_mesh(mesh, poly, 4.0)
+    v, t = mesh.vertices, mesh.triangles
+    centroid = v[t].mean(axis=1)
+    deep = shapely.distance(poly.exterior, shapely.points(centroid)) > 100.0
+    assert deep.sum() > 500
+    angles = corner_angles(v, t[deep])
+    assert angles.min() > 59.0 and angles.max() < 61.0
+    edge = np.linalg.norm(v[t[deep]] - v[np.roll(t[deep], 1, axis=1)], axis=2)
+    np.testing.assert_allclose(edge, 16.0, rtol=1e-6)
+    # and the rows meet the lattice without crowding: no vertex nearer another than half the boundary step
+    nearest = np.sort(np.linalg.norm(v[:, None, :] - v[None, :, :], axis=2), axis=1)[:, 1]
+    assert nearest.min() > 2.0
+
+
 def test_interior_step_defaults_to_eight_boundary_steps() -> None:
     poly = ellipse()
     a = triangulate(poly, STEP)

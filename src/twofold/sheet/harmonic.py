@@ -240,7 +240,9 @@ def rectangle_map(
     if mesh.on_boundary.all():
         return uv
     system = _inner_system(mesh)
-    uv[system.inner] = system.solve(uv, mesh.on_boundary)
+    inner_uv = system.solve(uv, mesh.on_boundary)
+    uv[system.inner, 0] = inner_uv[:, 0]
+    uv[system.inner, 1] = inner_uv[:, 1]
     return uv
 
 
@@ -261,7 +263,7 @@ class _InnerSystem:
         ri = number[i]
         rj = number[j]
         both = (ri >= 0) & (rj >= 0)
-        ri, rj, wb = ri[both], rj[both], w[both]
+        ri, rj, wb = np.compress(both, ri), np.compress(both, rj), np.compress(both, w)
         diag_idx = np.arange(n)
         rows = np.concatenate([ri, rj, diag_idx]).astype(np.int32)
         cols = np.concatenate([rj, ri, diag_idx]).astype(np.int32)
@@ -283,12 +285,12 @@ class _InnerSystem:
         """
         i, j, w = self.i, self.j, self.w
         n_all = len(values)
-        known = np.where(fixed[:, None], values, 0.0)  # zero at inner vertices: only fixed ones add up
         rhs = np.empty((len(self.inner), 2))
         for k in range(2):
-            pulled = np.bincount(i, weights=w * known[j, k], minlength=n_all)
-            pulled += np.bincount(j, weights=w * known[i, k], minlength=n_all)
-            rhs[:, k] = pulled[self.inner]
+            known = np.where(fixed, values[:, k], 0.0)  # zero at inner vertices: only fixed ones add up
+            pulled = np.bincount(i, weights=w * np.take(known, j), minlength=n_all)
+            pulled += np.bincount(j, weights=w * np.take(known, i), minlength=n_all)
+            rhs[:, k] = np.take(pulled, self.inner)
         x = self.lu.solve(rhs)
         if not np.isfinite(x).all():
             raise SheetError(

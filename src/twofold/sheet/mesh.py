@@ -3,8 +3,9 @@ re-triangulation along a fold line (§4.3).
 
 The mesh is dense along the silhouette and coarse inside: the outline is resampled at
 ``boundary_step``, interior points are laid in rows parallel to the boundary whose spacing grows row by
-row (the boundary's spacing next to it, ``interior_step`` deep inside), and a constrained Delaunay
-triangulation (pythoncdt, MPL-2.0) keeps every outline edge.
+row (the boundary's spacing next to it) up to ``interior_step``, a hexagonal lattice at that spacing
+fills the inside, and a constrained Delaunay triangulation (pythoncdt, MPL-2.0) keeps every outline
+edge.
 
 Conventions (pixels, x right, y down):
 
@@ -78,10 +79,9 @@ def signed_areas(vertices: NDArray[np.float64], triangles: NDArray[np.int64]) ->
     vertices : (N, 2) float
     triangles : (M, 3) int
     """
-    a = vertices[triangles[:, 0]]
-    e1 = vertices[triangles[:, 1]] - a
-    e2 = vertices[triangles[:, 2]] - a
-    return _cross(e1[:, 0], e1[:, 1], e2[:, 0], e2[:, 1])
+    x = np.take(vertices[:, 0], triangles)
+    y = np.take(vertices[:, 1], triangles)
+    return _cross(x[:, 1] - x[:, 0], y[:, 1] - y[:, 0], x[:, 2] - x[:, 0], y[:, 2] - y[:, 0])
 
 
 @dataclass(frozen=True, eq=False)
@@ -415,19 +415,23 @@ def _loop_neighbours(sizes: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArr
 
 
 def _graded_points(
-    polygon: shapely.Polygon, rings: list[NDArray[np.float64]], boundary_step: float, interior_step: float,
-    radius: float | None = None,
+    polygon: shapely.Polygon, rings: list[NDArray[np.float64]], boundary_step: float, interior_step: float
 ) -> NDArray[np.float64]:
-    """Interior points (P, 2) in rows parallel to the boundary, each row ``ROW_GROWTH`` times coarser
-    than the one before, up to ``interior_step``.
+    """Interior points (P, 2): rows parallel to the boundary, each row ``ROW_GROWTH`` times coarser
+    than the one before up to ``interior_step``, and a hexagonal lattice at ``interior_step`` deeper in.
 
     The first row starts from the boundary's own spacing there (its edges, smoothed), so that an outline
     with short edges among long ones still gets well-shaped triangles. Row 0 holds the apex of an
     equilateral triangle on every boundary edge; row k ≥ 1 samples, at its own spacing, the loops offset
-    inward (mitred) by the row's depth. Rows are staggered by half a spacing, as in a hexagonal lattice.
-    A point nearer the boundary than 0.9 of its row's depth is past the middle of the shape (or in the
-    swallowtail of an offset) and is dropped; where rows from two sides meet, the coarser of two points
-    nearer than ``CLEARANCE`` spacings is dropped.
+    inward (mitred) by the row's depth. Rows are staggered by half a spacing, as in a hexagonal lattice,
+    and end with the first row at which the finest part of the boundary reaches ``interior_step``.
+    A row point nearer the boundary than 0.9 of its row's depth is past the middle of the shape (or in
+    the swallowtail of an offset) and is dropped; where rows from two sides meet, the coarser of two
+    points nearer than ``CLEARANCE`` spacings is dropped.
+
+    The lattice (rows along x) keeps the points at least a row's height deeper than the deepest row, so
+    it is as far from every row as rows are from each other: the inside of a large sheet is one even
+    grid of equilateral triangles, with no seam where rows from opposite sides would meet.
 
     Parameters
     ----------
@@ -437,21 +441,19 @@ def _graded_points(
         Its loops, the sheet on the left of each (outer loop positive, holes negative).
     boundary_step, interior_step : float
         The largest boundary edge and the spacing deep inside.
-    radius : float, optional
-        The radius of the largest circle inside (to within a boundary step); found when not given.
     """
     b = np.concatenate(rings)
     n_b = len(b)
     sizes = np.array([len(r) for r in rings], dtype=np.int64)
     ends = np.cumsum(sizes)
     nxt, prv = _loop_neighbours(sizes)
-    edge = b[nxt] - b
-    length = np.hypot(edge[:, 0], edge[:, 1])
+    edge = np.take(b, nxt, axis=0) - b
+    length = np.sqrt(edge[:, 0] ** 2 + edge[:, 1] ** 2)
     normal = np.stack([-edge[:, 1], edge[:, 0]], axis=1) / length[:, None]  # toward the sheet
-    n_prev = normal[prv]
+    n_prev = np.take(normal, prv, axis=0)
     # the mitre keeps an offset vertex at the offset distance from both of its edges' lines
-    miter = (n_prev + normal) / np.maximum(1.0 + (n_prev * normal).sum(axis=1), 1e-12)[:, None]
-    mlen = np.hypot(miter[:, 0], miter[:, 1])
+    miter = (n_prev + normal) / np.maximum(1.0 + n_prev[:, 0] * normal[:, 0] + n_prev[:, 1] * normal[:, 1], 1e-12)[:, None]
+    mlen = np.sqrt(miter[:, 0] ** 2 + miter[:, 1] ** 2)
     miter *= (np.minimum(mlen, MITER_LIMIT) / np.maximum(mlen, 1e-300))[:, None]
     # the boundary's spacing at each vertex, smoothed along the loop so that rows vary gently
     local = 0.5 * (length + length[prv])
@@ -459,15 +461,12 @@ def _graded_points(
         local = 0.25 * (local[prv] + 2.0 * local + local[nxt])
     local = np.minimum(local, boundary_step)
 
-    # rows down to the largest inscribed circle (found to within a boundary step; rows deeper than it
-    # would only be made to be dropped)
-    if radius is None:
-        radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=boundary_step).length)
-    max_depth = min(math.sqrt(polygon.area / math.pi), radius + 2.0 * boundary_step)
+    # no point is deeper than the radius of a disc of the sheet's area
+    max_depth = math.sqrt(polygon.area / math.pi)
     n_rows = 0
     finest = float(local.min())
     depth_finest = ROW_HEIGHT * finest
-    while depth_finest < max_depth:
+    while depth_finest < max_depth and finest < interior_step:
         n_rows += 1
         finest = min(interior_step, finest * ROW_GROWTH)
         depth_finest += ROW_HEIGHT * finest
@@ -476,12 +475,18 @@ def _graded_points(
     h = np.minimum(interior_step, local[None, :] * grow[:, None])  # (R, B): spacing of row r at vertex i
     depth = ROW_HEIGHT * (local[None, :] + np.cumsum(h, axis=0))  # (R, B)
     off = b[None, :, :] + depth[:, :, None] * miter[None, :, :]  # (R, B, 2): every row's offset loops
-    seg = off[:, nxt, :] - off
-    seg_len = np.hypot(seg[..., 0], seg[..., 1])
+    seg = np.take(off, nxt, axis=1) - off
+    seg_len = np.sqrt(seg[..., 0] ** 2 + seg[..., 1] ** 2)
     # spacings per segment, counted along all rows' loops laid end to end: one searchsorted samples
     # them all; a segment deeper than any point can be counts for nothing
     per_seg = seg_len / (0.5 * (h + h[:, nxt]))
-    per_seg[depth > max_depth] = 0.0
+    # a vertex's rows end with its first row at interior_step (the lattice takes over there)
+    ended = np.zeros(h.shape, dtype=bool)
+    ended[1:] = h[:-1] >= interior_step
+    per_seg[ended | (depth > max_depth)] = 0.0
+    # an offset segment that runs against its boundary edge has turned over: it lies in the swallowtail
+    # an offset makes past a convex corner's centre of curvature, nearer the boundary than its depth
+    per_seg[(seg[..., 0] * edge[None, :, 0] + seg[..., 1] * edge[None, :, 1]) <= 0.0] = 0.0
     flat_seg = per_seg.ravel()
     cum = np.cumsum(flat_seg)
     n_loops = len(sizes)
@@ -494,29 +499,42 @@ def _graded_points(
     at = (group_end - group_len)[owner] + (k + 0.5 * (row % 2)) * (group_len / np.maximum(count, 1))[owner]
     j = np.minimum(np.searchsorted(cum, at, side="right"), len(cum) - 1)
     f = np.clip((at - (cum[j] - flat_seg[j])) / np.maximum(flat_seg[j], 1e-300), 0.0, 1.0)
-    rows_xy = off.reshape(-1, 2)[j] + f[:, None] * seg.reshape(-1, 2)[j]
+    rows_xy = np.take(off.reshape(-1, 2), j, axis=0) + f[:, None] * np.take(seg.reshape(-1, 2), j, axis=0)
     jn = (j // n_b) * n_b + nxt[j % n_b]
     row_depth = (1.0 - f) * depth.ravel()[j] + f * depth.ravel()[jn]
     row_h = (1.0 - f) * h.ravel()[j] + f * h.ravel()[jn]
 
     apex_h = 0.5 * (local + local[nxt])
     apex = b + 0.5 * edge + ROW_HEIGHT * apex_h[:, None] * normal
-    pts = np.concatenate([apex, rows_xy])
-    need = 0.9 * np.concatenate([ROW_HEIGHT * apex_h, row_depth])
-    spacing = np.concatenate([apex_h, row_h])
-    rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])
-    dist, _ = cKDTree(b).query(pts, distance_upper_bound=float(need.max()))
+    # the core: a lattice at interior_step, a row's height deeper than the last row of its nearest
+    # boundary vertex, so that it keeps its clearance from the rows as the rows keep theirs
+    last_depth = np.take_along_axis(depth, (~ended).sum(axis=0, keepdims=True) - 1, axis=0)[0]
+    core_need = last_depth + ROW_HEIGHT * interior_step
+    core = _lattice(polygon.bounds, float(core_need.min()), interior_step)
+    n_rowed = n_b + len(rows_xy)
+    pts = np.concatenate([apex, rows_xy, core])
+    need = np.concatenate([0.9 * ROW_HEIGHT * apex_h, 0.9 * row_depth])
+    bound = max(float(need.max()), float(core_need.max()))
+    dist, nearest = cKDTree(b).query(pts, distance_upper_bound=bound)
+    # lattice points beyond the bound have no nearest vertex (index n_b): they are deep enough
+    need = np.concatenate([need, np.append(core_need, 0.0)[nearest[n_rowed:]]])
     keep = dist >= need
-    keep[keep] = shapely.contains_xy(polygon, pts[keep, 0], pts[keep, 1])
-    pts, spacing, rank = pts[keep], spacing[keep], rank[keep]
+    near_ok = np.flatnonzero(keep)
+    keep[near_ok] = shapely.contains_xy(polygon, pts[near_ok, 0], pts[near_ok, 1])
+    core = np.compress(keep[n_rowed:], pts[n_rowed:], axis=0)
+    keep = keep[:n_rowed]
+    pts = np.compress(keep, pts[:n_rowed], axis=0)
+    spacing = np.concatenate([apex_h, row_h])[keep]
+    rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])[keep]
     if len(pts) < 2:
-        return pts
+        return np.concatenate([pts, core])
     reach = CLEARANCE * float(spacing.max())
     pairs = cKDTree(pts).query_pairs(reach, output_type="ndarray")  # (Q, 2), i < j
     if len(pairs) == 0:
-        return pts
+        return np.concatenate([pts, core])
     i, j = pairs[:, 0], pairs[:, 1]
-    near = np.hypot(*(pts[i] - pts[j]).T) < CLEARANCE * np.minimum(spacing[i], spacing[j])
+    d = np.take(pts, i, axis=0) - np.take(pts, j, axis=0)
+    near = d[:, 0] ** 2 + d[:, 1] ** 2 < (CLEARANCE * np.minimum(spacing[i], spacing[j])) ** 2
     i, j = i[near], j[near]
     # of two points too near, the one in the finer row wins (it fits the boundary); in a row, the first.
     # Where rows from several sides meet, a crowd of points is thinned one pair at a time, finest pairs
@@ -527,7 +545,25 @@ def _graded_points(
     for k in np.argsort(np.minimum(rank[i], rank[j]), kind="stable").tolist():
         if not gone[winner[k]]:
             gone[loser[k]] = True
-    return pts[~gone]
+    return np.concatenate([np.compress(~gone, pts, axis=0), core])
+
+
+def _lattice(bounds: tuple[float, float, float, float], inset: float, step: float) -> NDArray[np.float64]:
+    """The points (P, 2) of a hexagonal lattice of spacing ``step`` (rows along x) in the box ``bounds``
+    shrunk by ``inset``, centred in it."""
+    x0, y0, x1, y1 = bounds[0] + inset, bounds[1] + inset, bounds[2] - inset, bounds[3] - inset
+    if x1 < x0 or y1 < y0:
+        return np.zeros((0, 2))
+    dy = ROW_HEIGHT * step
+    ny = int((y1 - y0) / dy) + 1
+    nx = int((x1 - x0) / step) + 1
+    oy = 0.5 * (y0 + y1 - (ny - 1) * dy)
+    ox = 0.5 * (x0 + x1 - (nx - 1) * step)
+    odd = np.arange(ny) % 2
+    # rows staggered by half a spacing, a quarter each way
+    x = ox + step * (np.arange(nx)[None, :] + 0.5 * odd[:, None] - 0.25)
+    y = np.broadcast_to((oy + dy * np.arange(ny))[:, None], x.shape)
+    return np.stack([x.ravel(), y.ravel()], axis=1)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -599,22 +635,22 @@ def _constrained_delaunay(
     for chord_round in range(MAX_CHORD_ROUNDS + 1):
         # pythoncdt's vertices 0..2 are its super-triangle until the triangulation is finalised
         tri = cdt.triangles_array()["vertices"].astype(np.int64) - 3
-        tri = tri[(tri >= 0).all(axis=1)]
-        on_loop = nxt[tri] >= 0
+        tri = np.compress((tri[:, 0] >= 0) & (tri[:, 1] >= 0) & (tri[:, 2] >= 0), tri, axis=0)
+        on_loop = np.take(nxt, tri) >= 0
         # a triangle with a corner off the loops is inside: the constraints fence that corner in
-        inside = np.logical_not(on_loop.all(axis=1))
+        inside = ~(on_loop[:, 0] & on_loop[:, 1] & on_loop[:, 2])
         cand = np.flatnonzero(~inside)
         if len(cand):
-            inside[cand] = _inside_by_loops(xy, tri[cand], nxt, polygon)
-        tri = tri[inside]
-        on_loop = on_loop[inside]
+            inside[cand] = _inside_by_loops(xy, np.take(tri, cand, axis=0), nxt, polygon)
+        tri = np.compress(inside, tri, axis=0)
+        on_loop = np.compress(inside, on_loop, axis=0)
         # sides (u, v) of inside triangles between loop vertices that are not loop edges, w the
         # triangle's third corner
-        u = tri.ravel()
-        v = tri[:, [1, 2, 0]].ravel()
-        w = tri[:, [2, 0, 1]].ravel()
+        rolled = tri[:, [1, 2, 0]]
         both = (on_loop & on_loop[:, [1, 2, 0]]).ravel()
-        u, v, w = u[both], v[both], w[both]
+        u = np.compress(both, tri)
+        v = np.compress(both, rolled)
+        w = np.compress(both, tri[:, [2, 0, 1]])
         chord = (nxt[u] != v) & (nxt[v] != u)
         if not chord.any() or chord_round == MAX_CHORD_ROUNDS:
             break
@@ -684,7 +720,8 @@ def triangulate(outline: shapely.Polygon, boundary_step: float, interior_step: f
     Every outline vertex is kept and every outline edge longer than ``boundary_step`` is split evenly, so
     the mesh covers the outline (the added points sit `DENT` of the coordinates toward the sheet, see
     `_resample`). Interior vertices lie in rows parallel to the boundary, the first at the boundary's
-    spacing, each next ``ROW_GROWTH`` times coarser, up to ``interior_step``. The triangulation is a
+    spacing, each next ``ROW_GROWTH`` times coarser, up to ``interior_step``; deeper inside they form a
+    hexagonal lattice at ``interior_step``. The triangulation is a
     constrained Delaunay triangulation of these points (pythoncdt): every edge off the outline is
     locally Delaunay, so the cotangent weights of interior edges are never negative. No triangle has
     three vertices on the boundary (see the module notes).
@@ -738,10 +775,7 @@ def triangulate(outline: shapely.Polygon, boundary_step: float, interior_step: f
     loops = [np.arange(s - n, s, dtype=np.int64) for s, n in zip(np.cumsum(sizes), sizes)]
     shape = shapely.Polygon(rings[0], rings[1:])
     shapely.prepare(shape)
-    # the outline as given has few vertices: its inscribed circle is much cheaper to find than the
-    # resampled one's, and the same up to the dent
-    radius = float(shapely.maximum_inscribed_circle(polygon, tolerance=step).length)
-    interior = _graded_points(shape, rings, step, inner, radius)
+    interior = _graded_points(shape, rings, step, inner)
     points = np.concatenate([boundary_xy, interior])
     xy, tri = _constrained_delaunay(points, loops, np.zeros((0, 2), np.int64), shape)
     return SheetMesh(xy, tri, loops[0], tuple(loops[1:]))

@@ -373,9 +373,10 @@ def _ring_xy(ring: shapely.LinearRing, positive: bool, tol: float) -> NDArray[np
     xy = np.asarray(ring.coords, dtype=np.float64)[:-1]
     # repeated points are valid in a shapely ring but would be duplicate mesh vertices; of a run, the
     # last stays, so the ring still starts at its first point
-    step = np.linalg.norm(xy - np.roll(xy, -1, axis=0), axis=1)
-    xy = xy[step > tol]
-    shoelace = float(np.sum(_cross(xy[:, 0], xy[:, 1], np.roll(xy[:, 0], -1), np.roll(xy[:, 1], -1))))
+    d = np.concatenate([xy[1:], xy[:1]]) - xy
+    xy = np.compress(d[:, 0] ** 2 + d[:, 1] ** 2 > tol * tol, xy, axis=0)
+    x, y = xy[:, 0], xy[:, 1]
+    shoelace = float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:]) + x[-1] * y[0] - y[-1] * x[0])
     if (shoelace > 0) != positive:
         xy = np.roll(xy[::-1], 1, axis=0)  # the other way round, from the same first point
     return xy
@@ -390,15 +391,16 @@ def _resample(xy: NDArray[np.float64], step: float, dent: float) -> NDArray[np.f
     the sheet that no interior point can flip away; a dent of ~1e-12 of the coordinates is thousands
     of rounding errors and far below anything drawn.
     """
-    seg = np.roll(xy, -1, axis=0) - xy
-    length = np.linalg.norm(seg, axis=1)
+    seg = np.concatenate([xy[1:], xy[:1]]) - xy
+    length = np.sqrt(seg[:, 0] ** 2 + seg[:, 1] ** 2)
     # the slack keeps an edge of exactly k steps in k pieces despite rounding
     pieces = np.maximum(np.ceil(length / step * (1.0 - 1e-12)), 1).astype(np.int64)
     owner = np.repeat(np.arange(len(xy)), pieces)
     k = np.arange(int(pieces.sum())) - np.repeat(np.cumsum(pieces) - pieces, pieces)
     t = (k / pieces[owner])[:, None]
     left = np.stack([-seg[:, 1], seg[:, 0]], axis=1) / length[:, None]
-    return xy[owner] + t * seg[owner] + (k > 0)[:, None] * dent * left[owner]
+    return (np.take(xy, owner, axis=0) + t * np.take(seg, owner, axis=0)
+            + (k > 0)[:, None] * dent * np.take(left, owner, axis=0))
 
 
 # --------------------------------------------------------------------------------------------------

@@ -160,7 +160,7 @@ class MeshLocator:
         if len(lost):
             tri[lost], bary[lost] = self._snap(p[lost])
         np.clip(bary, 0.0, 1.0, out=bary)
-        bary /= bary.sum(axis=1, keepdims=True)
+        bary /= (bary[:, 0] + bary[:, 1] + bary[:, 2])[:, None]
         return tri, bary
 
     def _snap(self, p: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -191,7 +191,7 @@ class MeshLocator:
         if vals.shape[0] != len(self.vertices):
             raise SheetError(f"mesh values: {vals.shape[0]} rows for a mesh of {len(self.vertices)} vertices")
         tri, bary = self.locate(points)
-        out = barycentric_sum(bary, self.triangles[tri], vals.reshape(len(vals), -1))
+        out = barycentric_sum(bary, np.take(self.triangles, tri, axis=0), vals.reshape(len(vals), -1))
         return out.reshape(len(tri), *vals.shape[1:])
 
     @property

@@ -59,9 +59,10 @@ class Warp:
         """``points`` (P, 2) moved by the warp; points outside its mesh stay where they are."""
         tri, bary = self.mesh.locate(points)
         out = np.array(points, dtype=np.float64)
-        inside = tri >= 0
-        if inside.any():
-            out[inside] = barycentric_sum(bary[inside], self.mesh.triangles[tri[inside]], self.after)
+        inside = np.flatnonzero(tri >= 0)
+        if len(inside):
+            corners = np.take(self.mesh.triangles, np.take(tri, inside), axis=0)
+            out[inside] = barycentric_sum(np.take(bary, inside, axis=0), corners, self.after)
         return out
 
 

@@ -187,9 +187,10 @@ def barycentric_sum(weights: NDArray[np.float64], corners: NDArray[np.int64],
                     values: NDArray[np.float64]) -> NDArray[np.float64]:
     """Per point, its triangle's corner ``values`` (N, d) weighted by its barycentric ``weights``
     (P, 3); ``corners`` (P, 3) are the corners' vertex indices → (P, d)."""
-    out = weights[:, 0:1] * values[corners[:, 0]]
-    out += weights[:, 1:2] * values[corners[:, 1]]
-    out += weights[:, 2:3] * values[corners[:, 2]]
+    # np.take, not values[...]: numpy's fancy indexing of (N, d) rows is several times slower
+    out = weights[:, 0:1] * np.take(values, corners[:, 0], axis=0)
+    out += weights[:, 1:2] * np.take(values, corners[:, 1], axis=0)
+    out += weights[:, 2:3] * np.take(values, corners[:, 2], axis=0)
     return out
 
 
@@ -300,7 +301,9 @@ class TriangleGrid:
             hit = np.minimum(np.minimum(l0, l1), l2) >= -LOCATE_EPS
             if k == 0:
                 tri_out[idx] = t
-                bary_out[idx] = np.stack([l0, l1, l2], axis=1)
+                bary_out[idx, 0] = l0
+                bary_out[idx, 1] = l1
+                bary_out[idx, 2] = l2
                 miss = np.flatnonzero(~hit)
                 tri_out[idx[miss]] = -1
                 bary_out[idx[miss]] = np.nan

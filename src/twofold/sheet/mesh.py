@@ -434,9 +434,10 @@ def _graded_points(
     the swallowtail of an offset) and is dropped; where rows from two sides meet, the coarser of two
     points nearer than ``CLEARANCE`` spacings is dropped.
 
-    The lattice (rows along x) keeps the points at least a row's height deeper than the deepest row, so
-    it is as far from every row as rows are from each other: the inside of a large sheet is one even
-    grid of equilateral triangles, with no seam where rows from opposite sides would meet.
+    The lattice (rows along x) keeps the points that lie a row's height deeper than the last row of
+    their nearest boundary vertex, so it is as far from the rows as rows are from each other: the inside
+    of a large sheet is one even grid of equilateral triangles, with no seam where rows from opposite
+    sides would meet.
 
     Parameters
     ----------
@@ -457,7 +458,8 @@ def _graded_points(
     normal = np.stack([-edge[:, 1], edge[:, 0]], axis=1) / length[:, None]  # toward the sheet
     n_prev = np.take(normal, prv, axis=0)
     # the mitre keeps an offset vertex at the offset distance from both of its edges' lines
-    miter = (n_prev + normal) / np.maximum(1.0 + n_prev[:, 0] * normal[:, 0] + n_prev[:, 1] * normal[:, 1], 1e-12)[:, None]
+    cos_turn = n_prev[:, 0] * normal[:, 0] + n_prev[:, 1] * normal[:, 1]
+    miter = (n_prev + normal) / np.maximum(1.0 + cos_turn, 1e-12)[:, None]
     mlen = np.sqrt(miter[:, 0] ** 2 + miter[:, 1] ** 2)
     miter *= (np.minimum(mlen, MITER_LIMIT) / np.maximum(mlen, 1e-300))[:, None]
     # the boundary's spacing at each vertex, smoothed along the loop so that rows vary gently

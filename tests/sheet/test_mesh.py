@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 import shapely
+import shapely.affinity
 from hypothesis import example, given
 from hypothesis import strategies as st
 
@@ -156,6 +157,18 @@ def test_the_inside_of_a_large_sheet_is_an_even_lattice() -> None:
     # and the rows meet the lattice without crowding: no vertex nearer another than half the boundary step
     nearest = np.sort(np.linalg.norm(v[:, None, :] - v[None, :, :], axis=2), axis=1)[:, 1]
     assert nearest.min() > 2.0
+
+
+@pytest.mark.parametrize("turn", [0.0, 30.0, 61.0, 97.0, 143.0])
+def test_rows_and_lattice_meet_cleanly_in_concave_bends(turn: float) -> None:
+    # two discs joined by a neck: in the concave bends, rows reach past the lattice's edge
+    dumbbell = shapely.union_all([shapely.Point(0, 0).buffer(300, 16), shapely.box(250, -20, 700, 20),
+                                  shapely.Point(800, 0).buffer(150, 12)])
+    poly = shapely.affinity.rotate(dumbbell, turn)
+    for step, inner in ((3.0, 15.0), (3.0, 24.0), (5.0, 25.0), (7.0, 21.0)):
+        mesh = triangulate(poly, step, inner)
+        check_mesh(mesh, poly, step)
+        assert corner_angles(mesh.vertices, mesh.triangles).min() > 15.0
 
 
 def test_interior_step_defaults_to_eight_boundary_steps() -> None:

@@ -491,9 +491,6 @@ def _graded_points(
     ended = np.zeros(h.shape, dtype=bool)
     ended[1:] = h[:-1] >= interior_step
     per_seg[ended | (depth > max_depth)] = 0.0
-    # an offset segment that runs against its boundary edge has turned over: it lies in the swallowtail
-    # an offset makes past a convex corner's centre of curvature, nearer the boundary than its depth
-    per_seg[(seg[..., 0] * edge[None, :, 0] + seg[..., 1] * edge[None, :, 1]) <= 0.0] = 0.0
     flat_seg = per_seg.ravel()
     cum = np.cumsum(flat_seg)
     n_loops = len(sizes)
@@ -533,10 +530,19 @@ def _graded_points(
     pts = np.compress(keep, pts[:n_rowed], axis=0)
     spacing = np.concatenate([apex_h, row_h])[keep]
     rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])[keep]
+    if len(pts) == 0:
+        return core
+    tree = cKDTree(pts)
+    if len(core):
+        # where a row comes nearer a lattice point than CLEARANCE lattice spacings (a row's mitred
+        # corner in a concave bend reaches deeper than the last row of the lattice point's nearest
+        # vertex), the row wins
+        gap, _ = tree.query(core, distance_upper_bound=CLEARANCE * interior_step)
+        core = np.compress(gap >= CLEARANCE * interior_step, core, axis=0)
     if len(pts) < 2:
         return np.concatenate([pts, core])
     reach = CLEARANCE * float(spacing.max())
-    pairs = cKDTree(pts).query_pairs(reach, output_type="ndarray")  # (Q, 2), i < j
+    pairs = tree.query_pairs(reach, output_type="ndarray")  # (Q, 2), i < j
     if len(pairs) == 0:
         return np.concatenate([pts, core])
     i, j = pairs[:, 0], pairs[:, 1]

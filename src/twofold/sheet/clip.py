@@ -62,7 +62,7 @@ from twofold.frame import drawable as make_drawable
 from twofold.frame import with_points
 from twofold.model.core import Style
 from twofold.sheet.art import ArtItem, ArtNode, ArtShape, BBox, map_points, replace_points, tree_points
-from twofold.sheet.mesh import TriangleGrid, barycentric_sum
+from twofold.sheet.mesh import TriangleGrid, barycentric_sum, ranges
 
 __all__ = [
     "ClipStats",
@@ -808,15 +808,6 @@ def _next_points(node: ArtNode) -> NDArray[np.intp]:
         got[last] = np.where(closed, starts[:-1], last)
         node.memo["next points"] = got
     return got
-
-
-def ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]:
-    """``starts[0]…ends[0]−1, starts[1]…ends[1]−1, …`` as one array."""
-    counts = ends - starts
-    if not len(counts):
-        return np.zeros(0, dtype=np.intp)
-    offsets = np.cumsum(counts) - counts
-    return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
 
 
 _NO_POINTS = np.zeros((0, 2))

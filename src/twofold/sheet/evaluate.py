@@ -44,12 +44,11 @@ from twofold.sheet.clip import (
     clip_tree,
     densify,
     place_drawables,
-    ranges,
     stroke_half_width,
     to_drawables,
 )
 from twofold.sheet.fold import BACK, FRONT, Piece, flat_sheet, fold_line_at, fold_pieces
-from twofold.sheet.mesh import SheetMesh, triangulate
+from twofold.sheet.mesh import SheetMesh, ranges, triangulate
 from twofold.sheet.model import ArtSource, Fold, Handles, Roll, Sheet, Twist
 
 if TYPE_CHECKING:
@@ -461,8 +460,7 @@ class _TwistPlan:
             again = np.flatnonzero(crossing & (last > first))
             reps = (last[again] - first[again]).astype(np.intp)
             js = np.repeat(again, reps)
-            ms = (np.repeat(first[again] + 1, reps) + np.arange(int(reps.sum()))
-                  - np.repeat(np.cumsum(reps) - reps, reps)) if len(js) else js
+            ms = ranges(first[again] + 1, last[again] + 1)
             extra, again_at = rows[:0], js
             if len(js):
                 idx = ranges(side.anchor_starts[js], side.anchor_starts[js + 1])

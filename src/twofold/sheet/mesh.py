@@ -194,6 +194,16 @@ def barycentric_sum(weights: NDArray[np.float64], corners: NDArray[np.int64],
     return out
 
 
+def ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]:
+    """``starts[0]…ends[0]−1, starts[1]…ends[1]−1, …`` as one array (with ``starts`` 0: each entry's
+    place in its group of ``ends`` entries)."""
+    counts = ends - starts
+    if not len(counts):
+        return np.zeros(0, dtype=np.intp)
+    offsets = np.cumsum(counts) - counts
+    return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
+
+
 def _unique_edges(triangles: NDArray[np.int64]) -> NDArray[np.int64]:
     e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
     e.sort(axis=1)
@@ -243,7 +253,7 @@ class TriangleGrid:
         wy = i1[:, 1] - i0[:, 1] + 1
         counts = wx * wy
         tri = np.repeat(np.arange(m), counts)
-        k = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+        k = ranges(np.zeros_like(counts), counts)
         cx = i0[tri, 0] + k // wy[tri]
         cy = i0[tri, 1] + k % wy[tri]
         cell_id = cx * self.shape[1] + cy
@@ -322,7 +332,7 @@ class TriangleGrid:
         if len(idx) == 0:
             return tri_out, bary_out
         group = np.cumsum(n_c) - n_c
-        pair_tri = self.entries[np.repeat(start - group, n_c) + np.arange(int(n_c.sum()))]
+        pair_tri = self.entries[ranges(start, start + n_c)]
         l0, l1, l2 = self._bary(np.repeat(px, n_c), np.repeat(py, n_c), pair_tri)
         score = np.minimum(np.minimum(l0, l1), l2)
         best = np.maximum.reduceat(score, group)
@@ -399,7 +409,7 @@ def _resample(xy: NDArray[np.float64], step: float, dent: float) -> NDArray[np.f
     # the slack keeps an edge of exactly k steps in k pieces despite rounding
     pieces = np.maximum(np.ceil(length / step * (1.0 - 1e-12)), 1).astype(np.int64)
     owner = np.repeat(np.arange(len(xy)), pieces)
-    k = np.arange(int(pieces.sum())) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+    k = ranges(np.zeros_like(pieces), pieces)
     t = (k / pieces[owner])[:, None]
     left = np.stack([-seg[:, 1], seg[:, 0]], axis=1) / length[:, None]
     return (np.take(xy, owner, axis=0) + t * np.take(seg, owner, axis=0)
@@ -437,7 +447,8 @@ def _graded_points(
     The lattice (rows along x) keeps the points that lie a row's height deeper than the last row of
     their nearest boundary vertex, so it is as far from the rows as rows are from each other: the inside
     of a large sheet is one even grid of equilateral triangles, with no seam where rows from opposite
-    sides would meet.
+    sides would meet. Where rows reach further (their mitred corners in a concave bend), a lattice point
+    nearer a row point than ``CLEARANCE`` lattice spacings is dropped.
 
     Parameters
     ----------
@@ -498,7 +509,7 @@ def _graded_points(
     group_len = np.diff(group_end, prepend=0.0)
     count = np.round(group_len).astype(np.int64)
     owner = np.repeat(np.arange(len(group_len)), count)
-    k = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    k = ranges(np.zeros_like(count), count)
     row = owner // n_loops
     at = (group_end - group_len)[owner] + (k + 0.5 * (row % 2)) * (group_len / np.maximum(count, 1))[owner]
     j = np.minimum(np.searchsorted(cum, at, side="right"), len(cum) - 1)
@@ -539,12 +550,7 @@ def _graded_points(
         # vertex), the row wins
         gap, _ = tree.query(core, distance_upper_bound=CLEARANCE * interior_step)
         core = np.compress(gap >= CLEARANCE * interior_step, core, axis=0)
-    if len(pts) < 2:
-        return np.concatenate([pts, core])
-    reach = CLEARANCE * float(spacing.max())
-    pairs = tree.query_pairs(reach, output_type="ndarray")  # (Q, 2), i < j
-    if len(pairs) == 0:
-        return np.concatenate([pts, core])
+    pairs = tree.query_pairs(CLEARANCE * float(spacing.max()), output_type="ndarray")  # (Q, 2), i < j
     i, j = pairs[:, 0], pairs[:, 1]
     d = np.take(pts, i, axis=0) - np.take(pts, j, axis=0)
     near = d[:, 0] ** 2 + d[:, 1] ** 2 < (CLEARANCE * np.minimum(spacing[i], spacing[j])) ** 2

@@ -149,7 +149,9 @@ def sheets(front: Path, back: Path) -> dict[str, Sheet]:
 PARTS = (
     # mesh and parameterisation
     "twofold.sheet.mesh:triangulate", "twofold.sheet.mesh:_check_outline", "twofold.sheet.mesh:_resample",
-    "twofold.sheet.mesh:_graded_points", "twofold.sheet.mesh:_lattice", "twofold.sheet.mesh:_constrained_delaunay",
+    "twofold.sheet.mesh:_graded_points", "twofold.sheet.mesh:_Lattice.points", "twofold.sheet.mesh:_Lattice.triangles",
+    "twofold.sheet.mesh:_Lattice.border_edges", "twofold.sheet.mesh:_Lattice.slots",
+    "twofold.sheet.mesh:_triangulate_with_lattice", "twofold.sheet.mesh:_constrained_delaunay",
     "twofold.sheet.mesh:_inside_by_loops", "twofold.sheet.mesh:_chord_splits", "twofold.sheet.mesh:_check_distinct",
     "twofold.sheet.mesh:SheetMesh.__post_init__", "twofold.sheet.harmonic:snap_to_boundary",
     "twofold.sheet.harmonic:rectangle_map", "twofold.sheet.harmonic:_InnerSystem.__init__",

@@ -12,6 +12,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from twofold.errors import SheetError
+from twofold.sheet import mesh as mesh_module
 from twofold.sheet.mesh import SheetMesh, line_side, signed_areas, split_along_line, triangulate
 
 STEP = 4.0
@@ -157,6 +158,51 @@ def test_the_inside_of_a_large_sheet_is_an_even_lattice() -> None:
     # and the rows meet the lattice without crowding: no vertex nearer another than half the boundary step
     nearest = np.sort(np.linalg.norm(v[:, None, :] - v[None, :, :], axis=2), axis=1)[:, 1]
     assert nearest.min() > 2.0
+
+
+def triangle_set(triangles: np.ndarray) -> set[tuple[int, ...]]:
+    """Triangles as vertex triples from their smallest index on, in their own winding."""
+    first = np.argmin(triangles, axis=1)
+    return {tuple(int(t[(f + k) % 3]) for k in range(3)) for t, f in zip(triangles, first)}
+
+
+@pytest.mark.parametrize("turn", [0.0, 23.0, 90.0])
+def test_the_lattice_triangles_are_those_of_the_whole_triangulation(turn: float) -> None:
+    # the mesher leaves the lattice's inside out of the Delaunay triangulation and fills it with the
+    # lattice's own triangles: the mesh must be the triangulation of all its vertices all the same
+    shapes = [shapely.affinity.rotate(poly, turn) for poly in (shapely.box(0, 0, 600, 400), star_blob(), RING)]
+    shapes.append(shapely.affinity.rotate(shapely.union_all([shapely.Point(0, 0).buffer(300, 16),
+                                                             shapely.box(250, -20, 700, 20)]), turn))
+    for poly, (step, inner) in zip(shapes, [(4.0, 16.0), (4.0, 32.0), (3.0, 24.0), (5.0, 25.0)]):
+        mesh = triangulate(poly, step, inner)
+        check_mesh(mesh, poly, step)
+        xy, tri = mesh_module._constrained_delaunay(mesh.vertices, list(mesh.loops), np.zeros((0, 2), np.int64),
+                                                    mesh.outline())
+        assert len(xy) == len(mesh.vertices), "no chord left to split"
+        assert triangle_set(tri) == triangle_set(mesh.triangles)
+
+
+def test_lattice_triangles_slots_and_border_edges() -> None:
+    lattice = mesh_module._Lattice((0.0, 0.0, 300.0, 200.0), 10.0, 17.0)
+    pts, tri = lattice.points(), lattice.triangles()
+    assert len(pts) == lattice.nx * lattice.ny and len(tri) == 2 * (lattice.nx - 1) * (lattice.ny - 1)
+    assert signed_areas(pts, tri).min() > 0.0
+    np.testing.assert_allclose(np.linalg.norm(pts[tri] - pts[np.roll(tri, 1, axis=1)], axis=2), 17.0)
+    # each triangle's slot is its place in the list; a point off every triangle has none
+    centroid = pts[tri].mean(axis=1)
+    np.testing.assert_array_equal(lattice.slots(centroid[:, 0], centroid[:, 1]), np.arange(len(tri)))
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-20.0, 320.0, (4000, 2))
+    slot = lattice.slots(q[:, 0], q[:, 1])
+    covered = shapely.union_all(shapely.polygons(pts[tri]))
+    assert (shapely.contains_xy(covered, q[slot < 0, 0], q[slot < 0, 1]) == 0).all()
+    assert shapely.intersects_xy(shapely.polygons(pts[tri[slot[slot >= 0]]]), q[slot >= 0, 0], q[slot >= 0, 1]).all()
+    # border edges: those of a subset that no second triangle of it has
+    for _ in range(10):
+        sub = tri[rng.random(len(tri)) < 0.6]
+        undirected = np.sort(np.concatenate([sub[:, [0, 1]], sub[:, [1, 2]], sub[:, [2, 0]]]), axis=1)
+        uniq, count = np.unique(undirected, axis=0, return_counts=True)
+        assert edge_set(lattice.border_edges(sub)) == edge_set(uniq[count == 1])
 
 
 @pytest.mark.parametrize("turn", [0.0, 30.0, 61.0, 97.0, 143.0])

@@ -5,7 +5,8 @@ The mesh is dense along the silhouette and coarse inside: the outline is resampl
 ``boundary_step``, interior points are laid in rows parallel to the boundary whose spacing grows row by
 row (the boundary's spacing next to it) up to ``interior_step``, a hexagonal lattice at that spacing
 fills the inside, and a constrained Delaunay triangulation (pythoncdt, MPL-2.0) keeps every outline
-edge.
+edge. The lattice's inside skips the triangulation: its own triangles are already those of the
+triangulation of all the points.
 
 Conventions (pixels, x right, y down):
 
@@ -43,7 +44,8 @@ ROW_GROWTH = 1.4
 ROW_HEIGHT = math.sqrt(3.0) / 2.0
 #: how far a sharp corner's offset vertex may move, in offset distances
 MITER_LIMIT = 2.0
-#: two interior points nearer than this many spacings (of the finer) are one too many
+#: two interior points nearer than this many spacings (of the finer) are one too many; above 1/√3, so
+#: that no other point lies in a lattice triangle's circumcircle (`_triangulate_with_lattice`)
 CLEARANCE = 0.6
 #: interior_step when none is given, in boundary steps
 DEFAULT_INTERIOR_STEPS = 8.0
@@ -431,9 +433,10 @@ def _loop_neighbours(sizes: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArr
 
 def _graded_points(
     polygon: shapely.Polygon, rings: list[NDArray[np.float64]], boundary_step: float, interior_step: float
-) -> NDArray[np.float64]:
-    """Interior points (P, 2): rows parallel to the boundary, each row ``ROW_GROWTH`` times coarser
-    than the one before up to ``interior_step``, and a hexagonal lattice at ``interior_step`` deeper in.
+) -> tuple[NDArray[np.float64], _Lattice, NDArray[np.int64], NDArray[np.float64]]:
+    """Interior points: rows parallel to the boundary (P, 2), each row ``ROW_GROWTH`` times coarser
+    than the one before up to ``interior_step``, and a hexagonal lattice at ``interior_step`` deeper in
+    (the lattice, the numbers of the points it keeps, ascending, and those points (K, 2)).
 
     The first row starts from the boundary's own spacing there (its edges, smoothed), so that an outline
     with short edges among long ones still gets well-shaped triangles. Row 0 holds the apex of an
@@ -525,7 +528,8 @@ def _graded_points(
     # boundary vertex, so that it keeps its clearance from the rows as the rows keep theirs
     last_depth = np.take_along_axis(depth, (~ended).sum(axis=0, keepdims=True) - 1, axis=0)[0]
     core_need = last_depth + ROW_HEIGHT * interior_step
-    core = _lattice(polygon.bounds, float(core_need.min()), interior_step)
+    lattice = _Lattice(polygon.bounds, float(core_need.min()), interior_step)
+    core = lattice.points()
     n_rowed = n_b + len(rows_xy)
     pts = np.concatenate([apex, rows_xy, core])
     need = np.concatenate([0.9 * ROW_HEIGHT * apex_h, 0.9 * row_depth])
@@ -536,20 +540,23 @@ def _graded_points(
     keep = dist >= need
     near_ok = np.flatnonzero(keep)
     keep[near_ok] = shapely.contains_xy(polygon, pts[near_ok, 0], pts[near_ok, 1])
-    core = np.compress(keep[n_rowed:], pts[n_rowed:], axis=0)
+    core_ids = np.flatnonzero(keep[n_rowed:])
+    core = np.take(core, core_ids, axis=0)
     keep = keep[:n_rowed]
     pts = np.compress(keep, pts[:n_rowed], axis=0)
     spacing = np.concatenate([apex_h, row_h])[keep]
     rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])[keep]
     if len(pts) == 0:
-        return core
+        return pts, lattice, core_ids, core
     tree = cKDTree(pts)
     if len(core):
         # where a row comes nearer a lattice point than CLEARANCE lattice spacings (a row's mitred
         # corner in a concave bend reaches deeper than the last row of the lattice point's nearest
         # vertex), the row wins
         gap, _ = tree.query(core, distance_upper_bound=CLEARANCE * interior_step)
-        core = np.compress(gap >= CLEARANCE * interior_step, core, axis=0)
+        clear = gap >= CLEARANCE * interior_step
+        core_ids = np.compress(clear, core_ids)
+        core = np.compress(clear, core, axis=0)
     pairs = tree.query_pairs(CLEARANCE * float(spacing.max()), output_type="ndarray")  # (Q, 2), i < j
     i, j = pairs[:, 0], pairs[:, 1]
     d = np.take(pts, i, axis=0) - np.take(pts, j, axis=0)
@@ -564,25 +571,86 @@ def _graded_points(
     for k in np.argsort(np.minimum(rank[i], rank[j]), kind="stable").tolist():
         if not gone[winner[k]]:
             gone[loser[k]] = True
-    return np.concatenate([np.compress(~gone, pts, axis=0), core])
+    return np.compress(~gone, pts, axis=0), lattice, core_ids, core
 
 
-def _lattice(bounds: tuple[float, float, float, float], inset: float, step: float) -> NDArray[np.float64]:
-    """The points (P, 2) of a hexagonal lattice of spacing ``step`` (rows along x) in the box ``bounds``
-    shrunk by ``inset``, centred in it."""
-    x0, y0, x1, y1 = bounds[0] + inset, bounds[1] + inset, bounds[2] - inset, bounds[3] - inset
-    if x1 < x0 or y1 < y0:
-        return np.zeros((0, 2))
-    dy = ROW_HEIGHT * step
-    ny = int((y1 - y0) / dy) + 1
-    nx = int((x1 - x0) / step) + 1
-    oy = 0.5 * (y0 + y1 - (ny - 1) * dy)
-    ox = 0.5 * (x0 + x1 - (nx - 1) * step)
-    odd = np.arange(ny) % 2
-    # rows staggered by half a spacing, a quarter each way
-    x = ox + step * (np.arange(nx)[None, :] + 0.5 * odd[:, None] - 0.25)
-    y = np.broadcast_to((oy + dy * np.arange(ny))[:, None], x.shape)
-    return np.stack([x.ravel(), y.ravel()], axis=1)
+class _Lattice:
+    """A hexagonal lattice of spacing ``step`` (rows along x, odd rows shifted half a spacing) over the
+    box ``bounds`` shrunk by ``inset``, centred in it; its points and triangles are numbered row by row.
+
+    Triangle slots: between rows r and r + 1, cell c (points c and c + 1 of each row) holds two
+    triangles, slot ``2 (r (nx − 1) + c) + k``. In the skewed coordinates of that band, s along the row
+    (a point's column number at both of its rows) and t ∈ [0, 1) across it, triangle k = 0 is the one
+    with the cell's two points of row r and one of row r + 1.
+    """
+
+    def __init__(self, bounds: tuple[float, float, float, float], inset: float, step: float) -> None:
+        x0, y0, x1, y1 = bounds[0] + inset, bounds[1] + inset, bounds[2] - inset, bounds[3] - inset
+        self.step = step
+        self.dy = ROW_HEIGHT * step
+        self.nx = int((x1 - x0) / step) + 1 if x1 >= x0 and y1 >= y0 else 0
+        self.ny = int((y1 - y0) / self.dy) + 1 if x1 >= x0 and y1 >= y0 else 0
+        self.oy = 0.5 * (y0 + y1 - (self.ny - 1) * self.dy)
+        self.ox = 0.5 * (x0 + x1 - (self.nx - 1) * step)
+
+    def points(self) -> NDArray[np.float64]:
+        """Every point (ny·nx, 2), row by row."""
+        odd = np.arange(self.ny) % 2
+        # rows staggered by half a spacing, a quarter each way
+        x = self.ox + self.step * (np.arange(self.nx)[None, :] + 0.5 * odd[:, None] - 0.25)
+        y = np.broadcast_to((self.oy + self.dy * np.arange(self.ny))[:, None], x.shape)
+        return np.stack([x.ravel(), y.ravel()], axis=1)
+
+    def triangles(self) -> NDArray[np.int64]:
+        """Every triangle ((ny − 1)(nx − 1)·2, 3) by slot, as point numbers, each with a positive
+        ``(b − a) × (c − a)``."""
+        nx, ny = self.nx, self.ny
+        if nx < 2 or ny < 2:
+            return np.zeros((0, 3), dtype=np.int64)
+        g = np.arange(ny * nx, dtype=np.int64).reshape(ny, nx)
+        p00, p10, p01, p11 = g[:-1, :-1], g[:-1, 1:], g[1:, :-1], g[1:, 1:]
+        out = np.empty((ny - 1, nx - 1, 2, 3), dtype=np.int64)
+        out[:, :, 0, 0] = p00
+        out[:, :, 0, 1] = p10
+        out[:, :, 0, 2] = p01
+        out[:, :, 1, 0] = p01
+        out[:, :, 1, 1] = p10
+        out[:, :, 1, 2] = p11
+        # even bands: row r runs a quarter left, row r + 1 a quarter right; odd bands the other way
+        out[1::2, :, 0, 2] = p11[1::2]
+        out[1::2, :, 1, 1] = p00[1::2]
+        return out.reshape(-1, 3)
+
+    def border_edges(self, triangles: NDArray[np.int64]) -> NDArray[np.int64]:
+        """The edges (E, 2) of these lattice triangles (T, 3) that only one of them has."""
+        a = triangles.T.ravel()
+        b = triangles[:, [1, 2, 0]].T.ravel()
+        lo = np.minimum(a, b)
+        hi = np.maximum(a, b)
+        # each point owns three edges: to the next point of its row (0), and to the row above, the
+        # nearer point on the left (1) and on the right (2)
+        row = lo // self.nx
+        col = lo - row * self.nx
+        hrow = hi // self.nx
+        key = 3 * lo + np.where(hrow == row, 0, (hi - hrow * self.nx) - col + 2 - (row & 1))
+        once = np.bincount(key, minlength=3 * self.nx * self.ny) == 1
+        keep = np.take(once, key)
+        return np.stack([np.compress(keep, a), np.compress(keep, b)], axis=1)
+
+    def slots(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.int64]:
+        """The slot of the triangle holding each point, −1 outside the lattice's triangles."""
+        fy = (y - self.oy) / self.dy
+        band = np.floor(fy)
+        t = fy - band
+        odd = band % 2 == 1
+        # skewed along the band: a point's column number at both of its rows
+        s = (x - self.ox) / self.step + np.where(odd, 0.5 * t - 0.25, 0.25 - 0.5 * t)
+        cell = np.floor(s)
+        w = s - cell
+        k = np.where(odd, w < t, w + t >= 1.0)
+        slot = (2 * (band * (self.nx - 1) + cell) + k).astype(np.int64)
+        ok = (band >= 0) & (band < self.ny - 1) & (cell >= 0) & (cell < self.nx - 1)
+        return np.where(ok, slot, -1)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -626,7 +694,8 @@ def _constrained_delaunay(
         The closed loops (outer loop and holes) as indices into ``points``, the sheet on the left of
         each in (x, y) (positive outer loop, negative holes).
     chains : (C, 2) int
-        Further edges to keep (a fold line), between points inside or on the loops.
+        Further edges to keep (a fold line, the border of a lattice region), between points inside or
+        on the loops.
     polygon : shapely.Polygon
         The region the loops bound, for the rare triangle with three loop corners and no loop edge.
 
@@ -794,10 +863,71 @@ def triangulate(outline: shapely.Polygon, boundary_step: float, interior_step: f
     loops = [np.arange(s - n, s, dtype=np.int64) for s, n in zip(np.cumsum(sizes), sizes)]
     shape = shapely.Polygon(rings[0], rings[1:])
     shapely.prepare(shape)
-    interior = _graded_points(shape, rings, step, inner)
-    points = np.concatenate([boundary_xy, interior])
-    xy, tri = _constrained_delaunay(points, loops, np.zeros((0, 2), np.int64), shape)
+    rows, lattice, core_ids, core = _graded_points(shape, rings, step, inner)
+    xy, tri = _triangulate_with_lattice(boundary_xy, rows, lattice, core_ids, core, loops, shape)
     return SheetMesh(xy, tri, loops[0], tuple(loops[1:]))
+
+
+def _triangulate_with_lattice(
+    boundary_xy: NDArray[np.float64],
+    rows: NDArray[np.float64],
+    lattice: _Lattice,
+    core_ids: NDArray[np.int64],
+    core: NDArray[np.float64],
+    loops: list[NDArray[np.int64]],
+    polygon: shapely.Polygon,
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """The constrained Delaunay triangulation of the boundary, the rows and the lattice points kept
+    (``core_ids``), with the lattice's own triangles taken as they are.
+
+    A lattice triangle whose three points are kept is a triangle of the full triangulation: its
+    circumcircle (radius step/√3) holds no other point, since no row point and no boundary vertex comes
+    nearer a lattice point than ``CLEARANCE`` > 1/√3 of a step (`_graded_points`). So the lattice points
+    all of whose six triangles are kept need not go through the triangulation: the rest is triangulated
+    with the lattice region's border edges as constraints, the triangles it puts inside that region are
+    dropped, and the lattice's triangles fill it. The result is the triangulation of all the points,
+    for less of pythoncdt's insertion time. Vertices come out as boundary, rows, kept lattice points
+    (in ``core_ids`` order), then any that split chords.
+    """
+    n_pre = len(boundary_xy) + len(rows)
+    kept = np.zeros(lattice.nx * lattice.ny, dtype=bool)
+    kept[core_ids] = True
+    grid_tri = lattice.triangles()
+    corner_kept = np.take(kept, grid_tri)
+    whole = corner_kept[:, 0] & corner_kept[:, 1] & corner_kept[:, 2]
+    whole_tri = np.compress(whole, grid_tri, axis=0)
+    # lattice point number → its place among the kept ones
+    place = np.full(len(kept), -1, dtype=np.int64)
+    place[core_ids] = np.arange(len(core_ids))
+    lat_tri = np.take(place, whole_tri)
+    # a point with all six of its triangles whole is inside the lattice region; the others are on its
+    # border, or stand alone
+    count = np.bincount(lat_tri.ravel(), minlength=len(core_ids))
+    outer = np.flatnonzero(count < 6)
+    # the kept lattice point → its number in the triangulation's input
+    number = np.full(len(core_ids), -1, dtype=np.int64)
+    number[outer] = n_pre + np.arange(len(outer))
+    border = np.take(number, np.take(place, lattice.border_edges(whole_tri)))
+    points = np.concatenate([boundary_xy, rows, np.take(core, outer, axis=0)])
+    xy, tri = _constrained_delaunay(points, loops, border, polygon)
+    if len(lat_tri):
+        # the triangles the triangulation put in the lattice region: all corners on its border, the
+        # centroid in a whole lattice triangle
+        on_region = np.zeros(len(xy), dtype=bool)
+        on_region[np.take(number, np.flatnonzero(count))] = True
+        corner_on = np.take(on_region, tri)
+        cand = np.flatnonzero(corner_on[:, 0] & corner_on[:, 1] & corner_on[:, 2])
+        cx = np.take(xy[:, 0], np.take(tri, cand, axis=0))
+        cy = np.take(xy[:, 1], np.take(tri, cand, axis=0))
+        slot = lattice.slots((cx[:, 0] + cx[:, 1] + cx[:, 2]) / 3.0, (cy[:, 0] + cy[:, 1] + cy[:, 2]) / 3.0)
+        drop = np.zeros(len(tri), dtype=bool)
+        drop[cand] = np.take(np.append(whole, False), slot)
+        tri = np.compress(~drop, tri, axis=0)
+    # back to the order boundary, rows, lattice, chord splits
+    n_in = len(points)
+    final = np.concatenate([np.arange(n_pre), n_pre + outer, len(core_ids) + np.arange(n_in, len(xy)) - len(outer)])
+    out_xy = np.concatenate([points[:n_pre], core, xy[n_in:]])
+    return out_xy, np.concatenate([np.take(final, tri), n_pre + lat_tri])
 
 
 def _dent(bounds: tuple[float, float, float, float]) -> float:

@@ -57,24 +57,24 @@ def _cot_weights(
 
     Entry t + k·M is corner k of triangle t, and (i, j) are the other two corners.
     """
-    x = vertices[:, 0][triangles]  # (M, 3)
-    y = vertices[:, 1][triangles]
+    # corner by corner, as (M,) columns: numpy's column shuffles of (M, 3) arrays cost several times more
+    t0, t1, t2 = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    vx, vy = vertices[:, 0], vertices[:, 1]
+    x0, x1, x2 = np.take(vx, t0), np.take(vx, t1), np.take(vx, t2)
+    y0, y1, y2 = np.take(vy, t0), np.take(vy, t1), np.take(vy, t2)
     # the edge opposite corner k runs between the other two: e_k = p[k+2] − p[k+1]
-    ex = x[:, [2, 0, 1]] - x[:, [1, 2, 0]]
-    ey = y[:, [2, 0, 1]] - y[:, [1, 2, 0]]
-    twice_area = np.abs(ex[:, 1] * ey[:, 2] - ey[:, 1] * ex[:, 2])
+    ex0, ex1, ex2 = x2 - x1, x0 - x2, x1 - x0
+    ey0, ey1, ey2 = y2 - y1, y0 - y2, y1 - y0
+    twice_area = np.abs(ex1 * ey2 - ey1 * ex2)
     if len(triangles) and not twice_area.min() > 0.0:
         t = int(np.argmin(twice_area))
         raise SheetError(f"triangles[{t}] {triangles[t].tolist()} has no area: its cotangents are infinite")
     # corner k sees its two edges as −e_{k+1} and e_{k+2}: cot = (u · w) / |u × w|
-    nx = ex[:, [1, 2, 0]]
-    ny = ey[:, [1, 2, 0]]
-    px = ex[:, [2, 0, 1]]
-    py = ey[:, [2, 0, 1]]
-    cot = -(nx * px + ny * py) / twice_area[:, None]
-    i = triangles[:, [1, 2, 0]].T.ravel()
-    j = triangles[:, [2, 0, 1]].T.ravel()
-    return i, j, cot.T.ravel()
+    cot = np.concatenate([ex1 * ex2 + ey1 * ey2, ex2 * ex0 + ey2 * ey0, ex0 * ex1 + ey0 * ey1])
+    cot /= -np.tile(twice_area, 3)
+    i = np.concatenate([t1, t2, t0])
+    j = np.concatenate([t2, t0, t1])
+    return i, j, cot
 
 
 def cotangent_laplacian(vertices: ArrayLike, triangles: ArrayLike) -> sp.csr_matrix:
@@ -240,7 +240,7 @@ def rectangle_map(
     if mesh.on_boundary.all():
         return uv
     system = _inner_system(mesh)
-    inner_uv = system.solve(uv, mesh.on_boundary)
+    inner_uv = system.solve(uv)
     uv[system.inner, 0] = inner_uv[:, 0]
     uv[system.inner, 1] = inner_uv[:, 1]
     return uv
@@ -253,17 +253,25 @@ class _InnerSystem:
     def __init__(self, mesh: SheetMesh) -> None:
         vertices = mesh.vertices
         i, j, w = _cot_weights(vertices, mesh.triangles)
-        self.i, self.j, self.w = i, j, w
         n_all = len(vertices)
         self.inner = np.flatnonzero(~mesh.on_boundary)
         n = len(self.inner)
         number = np.full(n_all, -1, dtype=np.int64)
         number[self.inner] = np.arange(n)
-        diag = (np.bincount(i, weights=w, minlength=n_all) + np.bincount(j, weights=w, minlength=n_all))[self.inner]
-        ri = number[i]
-        rj = number[j]
-        both = (ri >= 0) & (rj >= 0)
-        ri, rj, wb = np.compress(both, ri), np.compress(both, rj), np.compress(both, w)
+        diag = np.take(np.bincount(i, weights=w, minlength=n_all) + np.bincount(j, weights=w, minlength=n_all),
+                       self.inner)
+        ri = np.take(number, i)
+        rj = np.take(number, j)
+        inner_i = ri >= 0
+        inner_j = rj >= 0
+        both = np.flatnonzero(inner_i & inner_j)
+        # the weights that pull an inner vertex toward a boundary one, for the right-hand side
+        pull_i = np.flatnonzero(inner_i & ~inner_j)
+        pull_j = np.flatnonzero(inner_j & ~inner_i)
+        self.pull_row = np.concatenate([np.take(ri, pull_i), np.take(rj, pull_j)])
+        self.pull_from = np.concatenate([np.take(j, pull_i), np.take(i, pull_j)])
+        self.pull_w = np.concatenate([np.take(w, pull_i), np.take(w, pull_j)])
+        ri, rj, wb = np.take(ri, both), np.take(rj, both), np.take(w, both)
         diag_idx = np.arange(n)
         rows = np.concatenate([ri, rj, diag_idx]).astype(np.int32)
         cols = np.concatenate([rj, ri, diag_idx]).astype(np.int32)
@@ -277,20 +285,18 @@ class _InnerSystem:
                 f"rectangle_map: the cotangent system of {n} interior vertices is singular ({exc})"
             ) from exc
 
-    def solve(self, values: NDArray[np.float64], fixed: NDArray[np.bool_]) -> NDArray[np.float64]:
-        """Values (I, 2) at the inner vertices with ``L x = 0`` there, ``values`` (N, 2) kept where ``fixed``.
+    def solve(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Values (I, 2) at the inner vertices with ``L x = 0`` there, given ``values`` (N, 2) at the
+        boundary vertices (the rest are not read).
 
-        Row by row, ``L_II x_I = −L_IF x_F`` reads
-        ``Σ_j w_ij x_i − Σ_{j inner} w_ij x_j = Σ_{j fixed} w_ij x_j``.
+        Row by row, ``L_II x_I = −L_IB x_B`` reads
+        ``Σ_j w_ij x_i − Σ_{j inner} w_ij x_j = Σ_{j boundary} w_ij x_j``.
         """
-        i, j, w = self.i, self.j, self.w
-        n_all = len(values)
-        rhs = np.empty((len(self.inner), 2))
+        n = len(self.inner)
+        rhs = np.empty((n, 2))
         for k in range(2):
-            known = np.where(fixed, values[:, k], 0.0)  # zero at inner vertices: only fixed ones add up
-            pulled = np.bincount(i, weights=w * np.take(known, j), minlength=n_all)
-            pulled += np.bincount(j, weights=w * np.take(known, i), minlength=n_all)
-            rhs[:, k] = np.take(pulled, self.inner)
+            pulled = self.pull_w * np.take(values[:, k], self.pull_from)
+            rhs[:, k] = np.bincount(self.pull_row, weights=pulled, minlength=n)
         x = self.lu.solve(rhs)
         if not np.isfinite(x).all():
             raise SheetError(

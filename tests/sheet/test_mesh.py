@@ -182,6 +182,35 @@ def test_the_lattice_triangles_are_those_of_the_whole_triangulation(turn: float)
         assert triangle_set(tri) == triangle_set(mesh.triangles)
 
 
+def test_lattice_points_keep_clear_of_the_rows(monkeypatch: pytest.MonkeyPatch) -> None:
+    # no lattice point nearer a row point than CLEARANCE lattice spacings, on random stars (where the
+    # rows reach deep between the arms) and a dumbbell
+    seen: list[tuple[np.ndarray, np.ndarray]] = []
+    real = mesh_module._triangulate_with_lattice
+
+    def spy(boundary_xy, rows, lattice, core_ids, core, loops, polygon):  # type: ignore[no-untyped-def]
+        seen.append((rows, core))
+        return real(boundary_xy, rows, lattice, core_ids, core, loops, polygon)
+
+    monkeypatch.setattr(mesh_module, "_triangulate_with_lattice", spy)
+    rng = np.random.default_rng(84)
+    for _ in range(40):
+        n = int(rng.integers(5, 30))
+        r = rng.uniform(80.0, 400.0, n)
+        th = np.sort(rng.uniform(0.0, 2.0 * np.pi, n))
+        poly = shapely.Polygon(np.c_[r * np.cos(th), r * np.sin(th)])
+        if not poly.is_valid:
+            continue
+        step = float(rng.choice([3.0, 5.0, 7.0]))
+        inner = step * float(rng.choice([3.0, 5.0]))
+        seen.clear()
+        triangulate(poly, step, inner)
+        rows, core = seen[0]
+        if len(rows) and len(core):
+            gap = np.min(np.linalg.norm(core[:, None, :] - rows[None, :, :], axis=2))
+            assert gap >= mesh_module.CLEARANCE * inner
+
+
 def test_lattice_triangles_slots_and_border_edges() -> None:
     lattice = mesh_module._Lattice((0.0, 0.0, 300.0, 200.0), 10.0, 17.0)
     pts, tri = lattice.points(), lattice.triangles()

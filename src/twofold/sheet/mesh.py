@@ -145,7 +145,7 @@ class SheetMesh:
 
     def loop_edges(self) -> NDArray[np.int64]:
         """(L, 2) int64: the directed edges of every loop, ``(loop[i], loop[i + 1])``, outer loop first."""
-        return np.concatenate([np.stack([loop, np.roll(loop, -1)], axis=1) for loop in self.loops])
+        return _loop_edges(list(self.loops))
 
     def edges(self) -> NDArray[np.int64]:
         """(E, 2) int64: the unique undirected edges, each as ``(i, j)`` with ``i < j``, sorted."""
@@ -542,7 +542,11 @@ def _graded_points(
     keep[near_ok] = shapely.contains_xy(polygon, pts[near_ok, 0], pts[near_ok, 1])
     core_ids = np.flatnonzero(keep[n_rowed:])
     core = np.take(core, core_ids, axis=0)
+    # (a lattice point beyond the bound is at least that far)
+    core_dist = np.minimum(np.take(dist[n_rowed:], core_ids), bound)
     keep = keep[:n_rowed]
+    # no row point is further than this from its nearest boundary vertex (inf: some are beyond the bound)
+    row_reach = float(np.max(dist[:n_rowed], where=keep, initial=0.0))
     pts = np.compress(keep, pts[:n_rowed], axis=0)
     spacing = np.concatenate([apex_h, row_h])[keep]
     rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])[keep]
@@ -552,9 +556,12 @@ def _graded_points(
     if len(core):
         # where a row comes nearer a lattice point than CLEARANCE lattice spacings (a row's mitred
         # corner in a concave bend reaches deeper than the last row of the lattice point's nearest
-        # vertex), the row wins
-        gap, _ = tree.query(core, distance_upper_bound=CLEARANCE * interior_step)
-        clear = gap >= CLEARANCE * interior_step
+        # vertex), the row wins. A lattice point whose nearest boundary vertex is further than any
+        # row point's by CLEARANCE spacings is that far from every row point (triangle inequality)
+        clear = core_dist >= row_reach + CLEARANCE * interior_step
+        test = np.flatnonzero(~clear)
+        gap, _ = tree.query(np.take(core, test, axis=0), distance_upper_bound=CLEARANCE * interior_step)
+        clear[test] = gap >= CLEARANCE * interior_step
         core_ids = np.compress(clear, core_ids)
         core = np.compress(clear, core, axis=0)
     pairs = tree.query_pairs(CLEARANCE * float(spacing.max()), output_type="ndarray")  # (Q, 2), i < j
@@ -666,7 +673,9 @@ def _edge_keys(edges: NDArray[np.int64]) -> NDArray[np.int64]:
 
 
 def _loop_edges(loops: list[NDArray[np.int64]]) -> NDArray[np.int64]:
-    return np.concatenate([np.stack([loop, np.roll(loop, -1)], axis=1) for loop in loops])
+    starts = np.concatenate(loops)
+    ends = np.concatenate([np.concatenate([loop[1:], loop[:1]]) for loop in loops])
+    return np.stack([starts, ends], axis=1)
 
 
 def _buffer(array: NDArray) -> Any:
@@ -733,13 +742,14 @@ def _constrained_delaunay(
         tri = np.compress(inside, tri, axis=0)
         on_loop = np.compress(inside, on_loop, axis=0)
         # sides (u, v) of inside triangles between loop vertices that are not loop edges, w the
-        # triangle's third corner
-        rolled = tri[:, [1, 2, 0]]
-        both = (on_loop & on_loop[:, [1, 2, 0]]).ravel()
-        u = np.compress(both, tri)
-        v = np.compress(both, rolled)
-        w = np.compress(both, tri[:, [2, 0, 1]])
-        chord = (nxt[u] != v) & (nxt[v] != u)
+        # triangle's third corner (column by column: numpy's column shuffles cost more)
+        t0, t1, t2 = tri[:, 0], tri[:, 1], tri[:, 2]
+        l0, l1, l2 = on_loop[:, 0], on_loop[:, 1], on_loop[:, 2]
+        both = np.concatenate([l0 & l1, l1 & l2, l2 & l0])
+        u = np.compress(both, np.concatenate([t0, t1, t2]))
+        v = np.compress(both, np.concatenate([t1, t2, t0]))
+        w = np.compress(both, np.concatenate([t2, t0, t1]))
+        chord = (np.take(nxt, u) != v) & (np.take(nxt, v) != u)
         if not chord.any() or chord_round == MAX_CHORD_ROUNDS:
             break
         mid = _chord_splits(xy, u[chord], v[chord], w[chord])

@@ -552,7 +552,8 @@ def _graded_points(
     rank = np.concatenate([np.zeros(n_b, dtype=np.int64), row + 1])[keep]
     if len(pts) == 0:
         return pts, lattice, core_ids, core
-    tree = cKDTree(pts)
+    # built for two queries: an unbalanced tree without shrunk node boxes builds fastest
+    tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
     if len(core):
         # where a row comes nearer a lattice point than CLEARANCE lattice spacings (a row's mitred
         # corner in a concave bend reaches deeper than the last row of the lattice point's nearest
@@ -567,15 +568,17 @@ def _graded_points(
     pairs = tree.query_pairs(CLEARANCE * float(spacing.max()), output_type="ndarray")  # (Q, 2), i < j
     i, j = pairs[:, 0], pairs[:, 1]
     d = np.take(pts, i, axis=0) - np.take(pts, j, axis=0)
-    near = d[:, 0] ** 2 + d[:, 1] ** 2 < (CLEARANCE * np.minimum(spacing[i], spacing[j])) ** 2
+    d2 = d[:, 0] ** 2 + d[:, 1] ** 2
+    near = d2 < (CLEARANCE * np.minimum(spacing[i], spacing[j])) ** 2
     i, j = i[near], j[near]
     # of two points too near, the one in the finer row wins (it fits the boundary); in a row, the first.
     # Where rows from several sides meet, a crowd of points is thinned one pair at a time, finest pairs
-    # first, skipping pairs whose loser or winner is gone already (the crowd may be any size)
+    # first and of those the nearest (then by index: whatever order the tree found them in), skipping
+    # pairs whose loser or winner is gone already (the crowd may be any size)
     loser = np.where(rank[i] > rank[j], i, j)
     winner = np.where(loser == i, j, i)
     gone = np.zeros(len(pts), dtype=bool)
-    for k in np.argsort(np.minimum(rank[i], rank[j]), kind="stable").tolist():
+    for k in np.lexsort((j, i, d2[near], np.minimum(rank[i], rank[j]))).tolist():
         if not gone[winner[k]]:
             gone[loser[k]] = True
     return np.compress(~gone, pts, axis=0), lattice, core_ids, core

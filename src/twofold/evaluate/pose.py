@@ -30,7 +30,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-from twofold.errors import ModelError, TwofoldError, ViewError
+from twofold.errors import ModelError, ViewError
 from twofold.evaluate.anchors import normal_equations, solve_anchors
 from twofold.evaluate.curves import to_bezier
 from twofold.evaluate.derived import EffectiveKey, effective_keys

@@ -52,7 +52,7 @@ import shapely
 import svgelements as se
 from numpy.typing import ArrayLike, NDArray
 
-from twofold.errors import FileFormatError, SheetError
+from twofold.errors import SheetError
 from twofold.io.files import read_input
 from twofold.io.resample import sample_cubics
 

@@ -42,7 +42,7 @@ from twofold.io.jsonfile import (
 # The scene's track rule (keys in increasing time, no easing on the last key) is used, not copied, so
 # that every keyframed value in twofold is checked and worded one way.
 from twofold.scene.document import _track_problems
-from twofold.scene.keyframes import Track, TrackCurve, _num, document_from_track, track_from_document
+from twofold.scene.keyframes import TrackCurve, _num, document_from_track, track_from_document
 from twofold.sheet.model import (
     ArtSource,
     Fold,

@@ -256,8 +256,9 @@ class _InnerSystem:
         n_all = len(vertices)
         self.inner = np.flatnonzero(~mesh.on_boundary)
         n = len(self.inner)
-        number = np.full(n_all, -1, dtype=np.int64)
-        number[self.inner] = np.arange(n)
+        # int32, as SuperLU takes its indices
+        number = np.full(n_all, -1, dtype=np.int32)
+        number[self.inner] = np.arange(n, dtype=np.int32)
         diag = np.take(np.bincount(i, weights=w, minlength=n_all) + np.bincount(j, weights=w, minlength=n_all),
                        self.inner)
         ri = np.take(number, i)
@@ -272,9 +273,9 @@ class _InnerSystem:
         self.pull_from = np.concatenate([np.take(j, pull_i), np.take(i, pull_j)])
         self.pull_w = np.concatenate([np.take(w, pull_i), np.take(w, pull_j)])
         ri, rj, wb = np.take(ri, both), np.take(rj, both), np.take(w, both)
-        diag_idx = np.arange(n)
-        rows = np.concatenate([ri, rj, diag_idx]).astype(np.int32)
-        cols = np.concatenate([rj, ri, diag_idx]).astype(np.int32)
+        diag_idx = np.arange(n, dtype=np.int32)
+        rows = np.concatenate([ri, rj, diag_idx])
+        cols = np.concatenate([rj, ri, diag_idx])
         a = sp.csc_matrix((np.concatenate([-wb, -wb, diag]), (rows, cols)), shape=(n, n))
         try:
             # symmetric with a dominant diagonal: a symmetric ordering and small supernodes are the

@@ -393,7 +393,7 @@ def _ring_xy(ring: shapely.LinearRing, positive: bool, tol: float) -> NDArray[np
     x, y = xy[:, 0], xy[:, 1]
     shoelace = float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:]) + x[-1] * y[0] - y[-1] * x[0])
     if (shoelace > 0) != positive:
-        xy = np.roll(xy[::-1], 1, axis=0)  # the other way round, from the same first point
+        xy = np.concatenate([xy[:1], xy[:0:-1]])  # the other way round, from the same first point
     return xy
 
 
@@ -413,9 +413,14 @@ def _resample(xy: NDArray[np.float64], step: float, dent: float) -> NDArray[np.f
     owner = np.repeat(np.arange(len(xy)), pieces)
     k = ranges(np.zeros_like(pieces), pieces)
     t = (k / pieces[owner])[:, None]
-    left = np.stack([-seg[:, 1], seg[:, 0]], axis=1) / length[:, None]
-    return (np.take(xy, owner, axis=0) + t * np.take(seg, owner, axis=0)
-            + (k > 0)[:, None] * dent * np.take(left, owner, axis=0))
+    # per edge, packed for one gather: its start, its vector and its unit normal toward the sheet
+    packed = np.empty((len(xy), 6))
+    packed[:, 0:2] = xy
+    packed[:, 2:4] = seg
+    packed[:, 4] = -seg[:, 1] / length
+    packed[:, 5] = seg[:, 0] / length
+    at = np.take(packed, owner, axis=0)
+    return at[:, 0:2] + t * at[:, 2:4] + (k > 0)[:, None] * dent * at[:, 4:6]
 
 
 # --------------------------------------------------------------------------------------------------

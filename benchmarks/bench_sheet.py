@@ -156,7 +156,7 @@ PARTS = (
     "twofold.sheet.mesh:SheetMesh.__post_init__", "twofold.sheet.harmonic:snap_to_boundary",
     "twofold.sheet.harmonic:rectangle_map", "twofold.sheet.harmonic:_InnerSystem.__init__",
     "twofold.sheet.harmonic:_InnerSystem.solve", "twofold.sheet.harmonic:_cot_weights",
-    "scipy.sparse.linalg:splu",
+    "scipy.sparse.linalg:splu", "qdldl:Solver",
     # art trees
     "twofold.sheet.clip:clip_tree", "twofold.sheet.clip:_clip_shapes", "twofold.sheet.clip:_rings_per_geometry",
     "twofold.sheet.clip:_lines_per_geometry", "twofold.sheet.clip:densify", "twofold.sheet.clip:prefixed",

@@ -26,8 +26,9 @@ solve the Dirichlet problem of eq. (1) with cotangent weights. On a constrained 
 (`twofold.sheet.mesh.triangulate`) the weights of interior edges are never negative and no edge joins
 two boundary vertices, so by Tutte's and Floater's theorem the map is an embedding and no triangle flips
 (strictly so where no weight is exactly zero, as four cocircular points would make one). The interior
-block of the system depends on the mesh alone, so it is factorised once per mesh and kept while the mesh
-lives: mapping the back after the front, or corners marked again, costs a fraction of the first call.
+block of the system depends on the mesh alone, so it is factorised once per mesh (LDLᵀ, by qdldl,
+Apache-2.0) and kept while the mesh lives: mapping the back after the front, or corners marked again,
+costs a fraction of the first call.
 
 A mesh with holes is refused: with the hole's boundary left free the map is not guaranteed to be one to
 one, and the paper's sheets have none. Mesh the outline without its holes (``Polygon(outline.exterior)``)
@@ -39,8 +40,8 @@ from __future__ import annotations
 import weakref
 
 import numpy as np
+import qdldl
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from twofold.errors import SheetError
@@ -256,7 +257,7 @@ class _InnerSystem:
         n_all = len(vertices)
         self.inner = np.flatnonzero(~mesh.on_boundary)
         n = len(self.inner)
-        # int32, as SuperLU takes its indices
+        # int32 indices: the sparse matrix and its factorisation keep them as they are
         number = np.full(n_all, -1, dtype=np.int32)
         number[self.inner] = np.arange(n, dtype=np.int32)
         diag = np.take(np.bincount(i, weights=w, minlength=n_all) + np.bincount(j, weights=w, minlength=n_all),
@@ -273,14 +274,16 @@ class _InnerSystem:
         self.pull_from = np.concatenate([np.take(j, pull_i), np.take(i, pull_j)])
         self.pull_w = np.concatenate([np.take(w, pull_i), np.take(w, pull_j)])
         ri, rj, wb = np.take(ri, both), np.take(rj, both), np.take(w, both)
+        # the upper triangle (the two triangles beside an edge add up), every diagonal entry in it
         diag_idx = np.arange(n, dtype=np.int32)
-        rows = np.concatenate([ri, rj, diag_idx])
-        cols = np.concatenate([rj, ri, diag_idx])
-        a = sp.csc_matrix((np.concatenate([-wb, -wb, diag]), (rows, cols)), shape=(n, n))
+        rows = np.concatenate([np.minimum(ri, rj), diag_idx])
+        cols = np.concatenate([np.maximum(ri, rj), diag_idx])
+        upper = sp.csc_matrix((np.concatenate([-wb, diag]), (rows, cols)), shape=(n, n))
         try:
-            # symmetric with a dominant diagonal: a symmetric ordering and small supernodes are the
-            # fastest SuperLU settings for these meshes (measured from 2 to 8 thousand unknowns)
-            self.lu = spla.splu(a, permc_spec="MMD_AT_PLUS_A", relax=1, panel_size=1, options={"SymmetricMode": True})
+            # symmetric positive definite (a Dirichlet block of a stiffness matrix): an LDLᵀ
+            # factorisation in a fill-reducing (AMD) order, from the upper triangle alone, takes
+            # about a quarter less time than SuperLU's LU of the whole matrix
+            self.ldl = qdldl.Solver(upper, upper=True)
         except RuntimeError as exc:
             raise SheetError(
                 f"rectangle_map: the cotangent system of {n} interior vertices is singular ({exc})"
@@ -294,11 +297,10 @@ class _InnerSystem:
         ``Σ_j w_ij x_i − Σ_{j inner} w_ij x_j = Σ_{j boundary} w_ij x_j``.
         """
         n = len(self.inner)
-        rhs = np.empty((n, 2))
+        x = np.empty((n, 2))
         for k in range(2):
             pulled = self.pull_w * np.take(values[:, k], self.pull_from)
-            rhs[:, k] = np.bincount(self.pull_row, weights=pulled, minlength=n)
-        x = self.lu.solve(rhs)
+            x[:, k] = self.ldl.solve(np.bincount(self.pull_row, weights=pulled, minlength=n))
         if not np.isfinite(x).all():
             raise SheetError(
                 f"rectangle_map: the cotangent system of {len(self.inner)} interior vertices has no finite solution"

@@ -71,8 +71,8 @@ def _cot_weights(
         t = int(np.argmin(twice_area))
         raise SheetError(f"triangles[{t}] {triangles[t].tolist()} has no area: its cotangents are infinite")
     # corner k sees its two edges as −e_{k+1} and e_{k+2}: cot = (u · w) / |u × w|
-    cot = np.concatenate([ex1 * ex2 + ey1 * ey2, ex2 * ex0 + ey2 * ey0, ex0 * ex1 + ey0 * ey1])
-    cot /= -np.tile(twice_area, 3)
+    neg = -twice_area
+    cot = np.concatenate([(ex1 * ex2 + ey1 * ey2) / neg, (ex2 * ex0 + ey2 * ey0) / neg, (ex0 * ex1 + ey0 * ey1) / neg])
     i = np.concatenate([t1, t2, t0])
     j = np.concatenate([t2, t0, t1])
     return i, j, cot
@@ -170,8 +170,10 @@ def snap_to_boundary(mesh: SheetMesh, points: ArrayLike) -> tuple[NDArray[np.int
     pts = np.asarray(points, dtype=np.float64)
     if pts.shape != (4, 2) or not np.isfinite(pts).all():
         raise SheetError(f"corners: expected four finite points (a, c, b, d) as (4, 2), found shape {pts.shape}")
-    ring = mesh.vertices[mesh.boundary]
-    d2 = ((pts[:, None, :] - ring[None, :, :]) ** 2).sum(axis=2)
+    ring = np.take(mesh.vertices, mesh.boundary, axis=0)
+    dx = pts[:, 0:1] - ring[None, :, 0]
+    dy = pts[:, 1:2] - ring[None, :, 1]
+    d2 = dx * dx + dy * dy
     nearest = np.argmin(d2, axis=1)
     indices = mesh.boundary[nearest].astype(np.int64)
     distances = np.sqrt(d2[np.arange(4), nearest])
@@ -221,10 +223,12 @@ def rectangle_map(
     n_b = len(mesh.boundary)
     verts = mesh.vertices
     # the boundary from a, once round: arcs a→c, c→d, d→b, b→a end at offsets oc, od, ob, n_b
-    ring = np.roll(mesh.boundary, -int(pos[0]))
+    start = int(pos[0])
+    ring = np.concatenate([mesh.boundary[start:], mesh.boundary[:start]])
     oc, ob, od = (pos[1:] - pos[0]) % n_b
-    xy = verts[ring]
-    step = np.linalg.norm(np.roll(xy, -1, axis=0) - xy, axis=1)
+    xy = np.take(verts, ring, axis=0)
+    d = np.concatenate([xy[1:], xy[:1]]) - xy
+    step = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
     cum = np.concatenate([[0.0], np.cumsum(step)])
     starts = np.array([0, oc, od, ob])
     ends = np.array([oc, od, ob, n_b])

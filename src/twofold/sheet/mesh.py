@@ -514,7 +514,7 @@ def _graded_points(
     cum = np.cumsum(flat_seg)
     n_loops = len(sizes)
     group_end = cum.reshape(n_rows, n_b)[:, ends - 1].ravel()  # (R·L,): one group per row and loop
-    group_len = np.diff(group_end, prepend=0.0)
+    group_len = group_end - np.concatenate([[0.0], group_end[:-1]])
     count = np.round(group_len).astype(np.int64)
     owner = np.repeat(np.arange(len(group_len)), count)
     k = ranges(np.zeros_like(count), count)
@@ -531,7 +531,7 @@ def _graded_points(
     apex = b + 0.5 * edge + ROW_HEIGHT * apex_h[:, None] * normal
     # the core: a lattice at interior_step, a row's height deeper than the last row of its nearest
     # boundary vertex, so that it keeps its clearance from the rows as the rows keep theirs
-    last_depth = np.take_along_axis(depth, (~ended).sum(axis=0, keepdims=True) - 1, axis=0)[0]
+    last_depth = np.take(depth, ((~ended).sum(axis=0) - 1) * n_b + np.arange(n_b))
     core_need = last_depth + ROW_HEIGHT * interior_step
     lattice = _Lattice(polygon.bounds, float(core_need.min()), interior_step)
     core = lattice.points()
@@ -815,8 +815,10 @@ def _inside_by_loops(
     inside = along.copy()
     rest = np.flatnonzero(~along & ~against)
     if len(rest):
-        centroid = xy[tri[rest]].mean(axis=1)
-        inside[rest] = shapely.contains_xy(polygon, centroid[:, 0], centroid[:, 1])
+        cx = np.take(xy[:, 0], np.take(tri, rest, axis=0))
+        cy = np.take(xy[:, 1], np.take(tri, rest, axis=0))
+        inside[rest] = shapely.contains_xy(polygon, (cx[:, 0] + cx[:, 1] + cx[:, 2]) / 3.0,
+                                           (cy[:, 0] + cy[:, 1] + cy[:, 2]) / 3.0)
     return inside
 
 
@@ -958,7 +960,8 @@ def _check_distinct(xy: NDArray[np.float64]) -> None:
     # a hole may touch the outline (or another hole) at one point and still be a valid polygon; the
     # touching point would be two mesh vertices at one place
     order = np.lexsort((xy[:, 1], xy[:, 0]))
-    same = (np.diff(xy[order], axis=0) == 0).all(axis=1)
+    s = np.take(xy, order, axis=0)
+    same = (s[1:, 0] == s[:-1, 0]) & (s[1:, 1] == s[:-1, 1])
     if same.any():
         x, y = xy[order[int(np.argmax(same))]]
         raise SheetError(f"outline: two of its rings touch at ({x:g}, {y:g}); a sheet needs rings apart")

@@ -23,6 +23,7 @@ if (new URLSearchParams(location.search).has("token")) history.replaceState(null
 const state = {
   model: null,          // the last GET /api/model answer
   revision: -1,         // the revision this tab's picture and edits are at
+  savedRevision: null,  // the last revision the server said is on disk (its WebSocket "saved" event)
   view: {yaw: 0, pitch: 0, time: 0},
   selected: null,       // the selected stroke's id (the one whose handles and style are shown)
   chosen: [],           // every selected stroke's id (Shift/Ctrl+click adds one), the selected one too
@@ -106,6 +107,12 @@ const editable = () => state.model?.state !== "invalid";
 
 const loadModel = latest(async () => {
   const m = await api.getModel();
+  // the save may have finished while the model was on its way: its "saved" event came first
+  if (m.state !== "invalid" && state.savedRevision !== null && state.savedRevision >= m.revision) {
+    m.saved_revision = state.savedRevision;
+    m.dirty = false;
+    m.save_error = null;
+  }
   state.model = m;
   state.revision = m.revision;
   $("file").textContent = m.file ?? "?";
@@ -691,7 +698,9 @@ function connect() {
     try { event = JSON.parse(e.data); } catch { return; }
     if (event.type === "pose") api.socketAnswer(event);
     else if (event.type === "revision" && event.revision !== state.revision) loadModel();
-    else if (event.type === "saved" && state.model) {
+    else if (event.type === "saved") {
+      state.savedRevision = event.revision;
+      if (!state.model) return;
       state.model.saved_revision = event.revision;
       state.model.dirty = event.revision !== state.model.revision;
       state.model.save_error = null;

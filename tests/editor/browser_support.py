@@ -29,6 +29,9 @@ ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-net
 #: where screenshots go, to be looked at by a person
 SHOTS = Path(os.environ.get("TWOFOLD_SCREENSHOTS", "/tmp"))
 VIEWPORT = {"width": 1280, "height": 900}
+#: true once the page's status line says the file is saved
+SAVED_STATUS = ("() => document.querySelector('#status').textContent.includes('saved')"
+                " && !document.querySelector('#status').textContent.includes('unsaved')")
 
 
 @pytest.fixture
@@ -79,6 +82,16 @@ def on_disk(path: Path) -> dict | None:
         return json.loads(path.read_text("utf-8"))
     except (OSError, ValueError):
         return None
+
+
+def draw_stroke(pg: object, shape: list[tuple[float, float]]) -> None:
+    """Draw a closed stroke through ``shape`` (canvas pixels) with the pen, finished with Enter."""
+    scale, left, top, _, _ = canvas_mapping(pg)
+    pg.locator("#new-stroke").click()  # type: ignore[attr-defined]
+    pg.wait_for_selector("#canvas.drawing")  # type: ignore[attr-defined]
+    for x, y in shape:
+        pg.mouse.click(left + scale * x, top + scale * y)  # type: ignore[attr-defined]
+    pg.keyboard.press("Enter")  # type: ignore[attr-defined]
 
 
 def canvas_mapping(pg: object) -> tuple[float, float, float, float, float]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
+from browser_support import SAVED_STATUS, SHOTS, browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
@@ -120,8 +120,7 @@ def test_draw_rename_delete_undo_and_reload(page: tuple[object, list[str]], mode
     pg.locator("#undo").click()
     pg.wait_for_selector('#picture[data-revision="6"]')
     wait_until(lambda: len(on_disk(model_file)["strokes"]) == 3)
-    pg.wait_for_function("() => document.querySelector('#status').textContent.includes('saved')"
-                         " && !document.querySelector('#status').textContent.includes('unsaved')")
+    pg.wait_for_function(SAVED_STATUS)
     saved = on_disk(model_file)
     assert [s["id"] for s in saved["strokes"]] == [first, second, strokes[2]["id"]]
     assert saved["strokes"][0]["name"] == "cheek"

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, browser, canvas_mapping, drag_handle, on_disk, page, server, wait_until  # noqa: F401
+from browser_support import SAVED_STATUS, SHOTS, browser, drag_handle, draw_stroke, on_disk, page, server, wait_until  # noqa: F401
 from test_editor_regions import draw_polygon
 
 SHAPES = [
@@ -41,13 +41,8 @@ def test_draw_redraw_in_the_side_view_browse_overlap_undo_redo_reload(page: tupl
     pg.wait_for_load_state("networkidle")
 
     # 1. three closed strokes in the front view
-    scale, left, top, _, _ = canvas_mapping(pg)
     for n, shape in enumerate(SHAPES):
-        pg.locator("#new-stroke").click()
-        pg.wait_for_selector("#canvas.drawing")
-        for x, y in shape:
-            pg.mouse.click(left + scale * x, top + scale * y)
-        pg.keyboard.press("Enter")
+        draw_stroke(pg, shape)
         pg.wait_for_selector(f'#picture[data-revision="{n + 1}"]')
         pg.wait_for_selector("#canvas:not(.drawing)")
     ids = [s["id"] for s in session.snapshot().document["strokes"]]
@@ -122,8 +117,7 @@ def test_draw_redraw_in_the_side_view_browse_overlap_undo_redo_reload(page: tupl
     # 6. on disk, and all there after a reload
     wait_until(lambda: saved(model_file).get("constraints") == [constraint]
                and len(saved(model_file)["strokes"][0]["keys"]) == 2)
-    pg.wait_for_function("() => document.querySelector('#status').textContent.includes('saved')"
-                         " && !document.querySelector('#status').textContent.includes('unsaved')")
+    pg.wait_for_function(SAVED_STATUS)
     disk = saved(model_file)
     assert [s["id"] for s in disk["strokes"]] == ids
     assert [(k["yaw"], k["pitch"]) for k in disk["strokes"][0]["keys"]] == [(0, 0), (90, 0)]

@@ -12,7 +12,7 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-from browser_support import SHOTS, VIEWPORT, browser, drag_handle, page, server, wait_until  # noqa: F401  (fixtures)
+from browser_support import SAVED_STATUS, SHOTS, VIEWPORT, browser, drag_handle, page, server, wait_until  # noqa: F401  (fixtures)
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
@@ -79,8 +79,7 @@ def test_the_page_shows_browses_edits_and_undoes(page: tuple[object, list[str]],
 
     wait_until(lambda: nose_keys() == keys_before + 1)
     assert "drawn key" in pg.locator("#selection-info").text_content()
-    pg.wait_for_function("() => document.querySelector('#status').textContent.includes('saved')"
-                         " && !document.querySelector('#status').textContent.includes('unsaved')")
+    pg.wait_for_function(SAVED_STATUS)
     pg.screenshot(path=str(SHOTS / "twofold-editor-edited.png"))
 
     # undo (Ctrl+Z) restores the file

@@ -11,24 +11,11 @@ import time
 from pathlib import Path
 
 import pytest
-from browser_support import browser, canvas_mapping, on_disk, page, server, wait_until  # noqa: F401
-
-STATUS_SAVED = ("() => document.querySelector('#status').textContent.includes('saved')"
-                " && !document.querySelector('#status').textContent.includes('unsaved')")
-
+from browser_support import SAVED_STATUS, browser, draw_stroke, on_disk, page, server, wait_until  # noqa: F401
 
 @pytest.fixture
 def model_file(tmp_path: Path) -> Path:
     return tmp_path / "note.json"  # does not exist: the editor starts a new model
-
-
-def draw_stroke(pg: object, shape: list[tuple[float, float]]) -> None:
-    scale, left, top, _, _ = canvas_mapping(pg)
-    pg.locator("#new-stroke").click()  # type: ignore[attr-defined]
-    pg.wait_for_selector("#canvas.drawing")  # type: ignore[attr-defined]
-    for x, y in shape:
-        pg.mouse.click(left + scale * x, top + scale * y)  # type: ignore[attr-defined]
-    pg.keyboard.press("Enter")  # type: ignore[attr-defined]
 
 
 def test_saved_is_shown_when_the_save_comes_before_the_model_it_saved(page: tuple[object, list[str]],
@@ -61,7 +48,7 @@ def test_saved_is_shown_when_the_save_comes_before_the_model_it_saved(page: tupl
     pg.wait_for_load_state("networkidle")  # type: ignore[attr-defined]
     draw_stroke(pg, [(150, 150), (250, 120), (300, 220), (170, 260)])  # the first edit writes the file
     pg.wait_for_selector('#picture[data-revision="1"]')  # type: ignore[attr-defined]
-    pg.wait_for_function(STATUS_SAVED, timeout=5000)  # type: ignore[attr-defined]
+    pg.wait_for_function(SAVED_STATUS, timeout=5000)  # type: ignore[attr-defined]
 
     held: list[dict] = []
 
@@ -80,5 +67,5 @@ def test_saved_is_shown_when_the_save_comes_before_the_model_it_saved(page: tupl
     pg.wait_for_selector('#picture[data-revision="2"]')  # type: ignore[attr-defined]
     assert held and held[0]["revision"] == 2 and held[0]["dirty"], "the model was answered before the save"
     wait_until(lambda: len((on_disk(model_file) or {}).get("strokes", [])) == 2)
-    pg.wait_for_function(STATUS_SAVED, timeout=5000)  # type: ignore[attr-defined]
+    pg.wait_for_function(SAVED_STATUS, timeout=5000)  # type: ignore[attr-defined]
     assert not errors

@@ -206,6 +206,13 @@ def ranges(starts: NDArray[np.intp], ends: NDArray[np.intp]) -> NDArray[np.intp]
     return np.arange(int(counts.sum()), dtype=np.intp) + np.repeat(starts - offsets, counts)
 
 
+def _centroids(xy: NDArray[np.float64], tri: NDArray[np.int64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The centroids of the triangles ``tri`` (T, 3) of points ``xy``, as x (T,) and y (T,)."""
+    x = np.take(xy[:, 0], tri)
+    y = np.take(xy[:, 1], tri)
+    return (x[:, 0] + x[:, 1] + x[:, 2]) / 3.0, (y[:, 0] + y[:, 1] + y[:, 2]) / 3.0
+
+
 def _unique_edges(triangles: NDArray[np.int64]) -> NDArray[np.int64]:
     e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
     e.sort(axis=1)
@@ -578,8 +585,8 @@ def _graded_points(
     i, j = i[near], j[near]
     # of two points too near, the one in the finer row wins (it fits the boundary); in a row, the first.
     # Where rows from several sides meet, a crowd of points is thinned one pair at a time, finest pairs
-    # first and of those the nearest (then by index: whatever order the tree found them in), skipping
-    # pairs whose loser or winner is gone already (the crowd may be any size)
+    # first and of those the nearest, then by index (never in the order the tree happened to find them),
+    # skipping pairs whose loser or winner is gone already (the crowd may be any size)
     loser = np.where(rank[i] > rank[j], i, j)
     winner = np.where(loser == i, j, i)
     gone = np.zeros(len(pts), dtype=bool)
@@ -815,10 +822,7 @@ def _inside_by_loops(
     inside = along.copy()
     rest = np.flatnonzero(~along & ~against)
     if len(rest):
-        cx = np.take(xy[:, 0], np.take(tri, rest, axis=0))
-        cy = np.take(xy[:, 1], np.take(tri, rest, axis=0))
-        inside[rest] = shapely.contains_xy(polygon, (cx[:, 0] + cx[:, 1] + cx[:, 2]) / 3.0,
-                                           (cy[:, 0] + cy[:, 1] + cy[:, 2]) / 3.0)
+        inside[rest] = shapely.contains_xy(polygon, *_centroids(xy, np.take(tri, rest, axis=0)))
     return inside
 
 
@@ -937,9 +941,7 @@ def _triangulate_with_lattice(
         on_region[np.take(number, np.flatnonzero(count))] = True
         corner_on = np.take(on_region, tri)
         cand = np.flatnonzero(corner_on[:, 0] & corner_on[:, 1] & corner_on[:, 2])
-        cx = np.take(xy[:, 0], np.take(tri, cand, axis=0))
-        cy = np.take(xy[:, 1], np.take(tri, cand, axis=0))
-        slot = lattice.slots((cx[:, 0] + cx[:, 1] + cx[:, 2]) / 3.0, (cy[:, 0] + cy[:, 1] + cy[:, 2]) / 3.0)
+        slot = lattice.slots(*_centroids(xy, np.take(tri, cand, axis=0)))
         drop = np.zeros(len(tri), dtype=bool)
         drop[cand] = np.take(np.append(whole, False), slot)
         tri = np.compress(~drop, tri, axis=0)
